@@ -7,6 +7,16 @@ Coordinates follow ITK/SimpleITK and DICOM: world = LPS patient coordinates in m
 with ``index = (i, j, k)`` running along the array's x, y, z axes. The voxel array is stored in
 VTK's memory order, ``array[k, j, i]`` (z slowest), which is also what SimpleITK's
 ``GetArrayFromImage`` returns, so no copy is needed on the way from a reader to VTK.
+
+**Mirrored grids.** A direction matrix with determinant −1 (NIfTI in FSL's radiological LAS
+convention, an NRRD with one negative axis, many converted DICOMs) is a left-handed grid. VTK's
+GPU ray caster draws such an image as almost nothing: the proxy box's triangles wind the other
+way, back-face culling keeps the far faces and rays start at the far side. The rule, in one
+place: :meth:`Volume.right_handed` gives the same voxels at the same patient positions on a
+right-handed grid (the array reversed along one axis, the origin moved to that axis's other end,
+that direction column negated), and everything that hands the grid to VTK or builds geometry from
+it (:meth:`Volume.to_vtk`, hence the GPU upload and ``to_pyvista``; the line extractor's
+isosurface) uses it. ``array``, ``origin`` and ``direction`` stay as given: they describe the file.
 """
 
 from __future__ import annotations
@@ -108,6 +118,7 @@ class Volume:
         self.identity = identity or PatientIdentity()
         self._range: tuple[float, float] | None = None
         self._nonfinite: int | None = None
+        self._right_handed: Volume | None = None
 
     @classmethod
     def from_array(
@@ -182,6 +193,50 @@ class Volume:
     def center(self) -> np.ndarray:
         return self.corners.mean(axis=0)
 
+    @property
+    def mirrored(self) -> bool:
+        """The grid is left-handed: the direction matrix has determinant −1."""
+        return bool(np.linalg.det(self.direction) < 0)
+
+    @property
+    def mirror_axis(self) -> int | None:
+        """The index axis (0 = i, 1 = j, 2 = k) :meth:`right_handed` reverses; None when the grid
+        is right-handed. Of the three choices, the one whose reversal leaves the direction closest
+        to the identity (largest trace); on a tie the slowest axis, the cheapest to reverse."""
+        if not self.mirrored:
+            return None
+        diagonal = np.round(np.diag(self.direction), 6)
+        return int(2 - np.argmin(diagonal[::-1]))
+
+    def right_handed(self) -> Volume:
+        """The same voxels at the same patient positions on a right-handed grid: ``self`` when
+        the grid already is one, else (computed once, then kept) a volume whose array is reversed
+        along :attr:`mirror_axis`, whose origin is that axis's last voxel and whose direction has
+        that column negated. Every voxel's :meth:`index_to_world` position is unchanged.
+
+        The reversed array is a copy: a mirrored volume holds its voxels twice once it has been
+        rendered or its lines extracted.
+        """
+        axis = self.mirror_axis
+        if axis is None:
+            return self
+        if self._right_handed is None:
+            flip = np.ones(3)
+            flip[axis] = -1.0
+            last = np.zeros(3)
+            last[axis] = self.dimensions[axis] - 1
+            twin = Volume(
+                np.ascontiguousarray(np.flip(self.array, axis=2 - axis)),  # array axes: k, j, i
+                spacing=self.spacing,
+                origin=self.index_to_world(last),
+                direction=self.direction * flip,
+                modality=self.modality,
+                metadata=self.metadata,
+            )
+            twin._range, twin._nonfinite = self._range, self._nonfinite
+            self._right_handed = twin
+        return self._right_handed
+
     # -- values -----------------------------------------------------------------------------
     @property
     def value_range(self) -> tuple[float, float]:
@@ -230,7 +285,8 @@ class Volume:
 
     # -- conversion -------------------------------------------------------------------------
     def to_vtk(self, name: str = "scalars"):
-        """A ``vtkImageData`` sharing this volume's voxels (no copy) with the direction matrix.
+        """A ``vtkImageData`` of :meth:`right_handed` (this volume itself unless its grid is
+        mirrored), sharing its voxels (no copy), with its direction matrix.
 
         The scalars are :meth:`finite_array`: the voxels themselves, or, when some are NaN/Inf, a
         copy where those are below the data minimum, so that rendering treats them as outside.
@@ -240,12 +296,13 @@ class Volume:
         from vtkmodules.util import numpy_support
         from vtkmodules.vtkCommonDataModel import vtkImageData
 
+        grid = self.right_handed()
         img = vtkImageData()
-        img.SetDimensions(*self.dimensions)
-        img.SetSpacing(*self.spacing)
-        img.SetOrigin(*self.origin)
-        img.SetDirectionMatrix(*self.direction.ravel())
-        flat = self.finite_array().reshape(-1)
+        img.SetDimensions(*grid.dimensions)
+        img.SetSpacing(*grid.spacing)
+        img.SetOrigin(*grid.origin)
+        img.SetDirectionMatrix(*grid.direction.ravel())
+        flat = grid.finite_array().reshape(-1)
         scalars = numpy_support.numpy_to_vtk(flat, deep=False)
         scalars.SetName(name)
         img.GetPointData().SetScalars(scalars)

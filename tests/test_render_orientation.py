@@ -1,6 +1,7 @@
 """The rendered image shows the patient the anatomical way round, whatever the scan's direction
-matrix: the default view from the front (anterior) with the head up, the patient's left on the
-image's right; azimuth 90 looks from the patient's left, elevation 90 from above the head."""
+matrix (mirrored ones too): the default view from the front (anterior) with the head up, the
+patient's left on the image's right; azimuth 90 looks from the patient's left, elevation 90 from
+above the head."""
 
 from __future__ import annotations
 
@@ -21,6 +22,10 @@ DIRECTIONS = {
     "axial LPS": np.eye(3),
     "NIfTI RAS flips": np.diag([-1.0, -1.0, 1.0]),
     "sagittal (the four-position MR)": np.array([[0, 0, -1], [1, 0, 0], [0, -1, 0]], float),
+    # mirrored grids (determinant -1), one per axis: FSL's radiological LAS NIfTI flips i
+    "i mirrored (LAS NIfTI)": np.diag([-1.0, 1.0, 1.0]),
+    "j mirrored": np.diag([1.0, -1.0, 1.0]),
+    "k mirrored (slices head first)": np.diag([1.0, 1.0, -1.0]),
 }
 
 

@@ -348,8 +348,13 @@ def build_surface(
     Raises :class:`FcvrError` for a volume thinner than 3 samples or a non-finite isovalue;
     returns an empty surface (with ``empty_reason``) when the isovalue is outside the data, on a
     flat plateau or only next to NaN voxels.
+
+    A mirrored grid is meshed as its :meth:`~fcvr_vtk.volume.Volume.right_handed` twin, so that
+    the triangles (and with them the lines' orientation) wind the same way in patient space
+    whatever order the voxels are stored in.
     """
     t0 = time.perf_counter()
+    volume = volume.right_handed()
     iso = float(iso)
     feature = float(np.linalg.norm(np.ptp(volume.corners, axis=0)) / 2) or 1.0
     reason = _check(volume, iso)

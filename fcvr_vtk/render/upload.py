@@ -12,8 +12,11 @@ many GPUs, the least OpenGL 4.5 allows); VTK's mapper then draws nothing at all.
 at 0.5 mm easily has more slices than that, so along such an axis the GPU copy takes every k-th
 sample (k the smallest factor that fits), with a warning: the samples it keeps are exact (no
 blurring) and the geometry stays true (spacing × k). Line extraction and every measurement keep
-using the full-resolution :class:`~fcvr_vtk.volume.Volume`, which is not changed. Volumes that
-need neither are shared with VTK without a copy.
+using the full-resolution :class:`~fcvr_vtk.volume.Volume`, which is not changed.
+
+A mirrored grid (determinant −1) goes up as its right-handed twin (:meth:`Volume.to_vtk` hands
+VTK :meth:`Volume.right_handed`): VTK's ray caster culls the wrong faces of a left-handed box and
+draws almost nothing. Volumes that need none of this are shared with VTK without a copy.
 """
 
 from __future__ import annotations
