@@ -77,7 +77,11 @@ def test_identity_is_kept_apart(shared_data):
 def test_text_report_lists_series_and_warnings(capsys, shared_data):
     code, out, _ = _info(capsys, str(shared_data / "mr-brain-multiseries-dicom"))
     assert code == 0
-    assert "dimensions:  384 x 512 x 55" in out and "series (4):" in out
+    assert "dimensions:  384 x 512 x 56" in out and "series (4):" in out
+    assert (
+        "grid:        resampled onto a regular grid (uneven slice spacing) from 384 x 512 x 55 "
+        "stored voxels; shear 0°, slice spacing varies 98.2 %"
+    ) in out
     assert " *  3" in out  # the selected one
     assert "mocoMEMPRAGE_220FOV RMS" in out and "175 slices" in out
     assert "warning: uneven slice spacing: gaps from 2.5 to 5 mm" in out
@@ -86,7 +90,10 @@ def test_text_report_lists_series_and_warnings(capsys, shared_data):
 
 def test_series_option(capsys, shared_data):
     code, out, _ = _info(capsys, "--json", "--series", "2", str(shared_data / "mr-brain-multiseries-dicom"))
-    assert code == 0 and json.loads(out)["dims"] == [192, 192, 175]
+    assert code == 0 and json.loads(out)["dims"] == [192, 192, 176]
+    code, out, _ = _info(capsys, "--raw-grid", "--series", "2", str(shared_data / "mr-brain-multiseries-dicom"))
+    assert code == 0 and "dimensions:  192 x 192 x 175" in out
+    assert "grid:        as stored although uneven slice spacing (raw grid); shear 0°" in out
 
 
 def test_a_negative_series_is_an_index_out_of_range(capsys, shared_data):

@@ -28,7 +28,8 @@ DATASETS = [
     ("mr-head-4-positions-dicom/HFP", (256, 256, 35), (1.016, 1.016, 4.8), "uint16", None),
     ("mr-head-4-positions-dicom/HFDL", (256, 256, 35), (1.016, 1.016, 4.8), "uint16", None),
     ("mr-head-4-positions-dicom/HFDR", (256, 256, 35), (1.016, 1.016, 4.8), "uint16", None),
-    ("mr-brain-multiseries-dicom", (384, 512, 55), (0.43, 0.43, 2.55), "uint16", None),
+    # 55 slices 2.5 mm apart with one missing: resampled onto 56 even slices (test below)
+    ("mr-brain-multiseries-dicom", (384, 512, 56), (0.43, 0.43, 2.5), "uint16", None),
     ("classic/engine.vti", (256, 256, 128), (1, 1, 1), "uint8", None),
     ("classic/aneurism.vti", (256, 256, 256), (1, 1, 1), "uint8", None),
     ("classic/tooth.nrrd", (103, 94, 161), (1, 1, 1), "uint8", None),
@@ -79,12 +80,12 @@ def test_multiseries_lists_all_and_defaults_to_largest(shared_data):
     assert {u.path.name for u in found.unreadable} >= {"README.md", "mesh.stl"}
     with pytest.warns(LoadWarning, match="uneven slice spacing"):
         default = load(found)
-    assert default.dimensions == (384, 512, 55)  # 10.8 M voxels against 6.5 M
+    assert default.metadata["grid"]["source_dims"] == [384, 512, 55]  # 10.8 M voxels against 6.5 M
     t1 = next(s for s in found if s.dims == (192, 192, 175))
     with pytest.warns(LoadWarning, match="uneven slice spacing"):
         by_uid = load(folder, series=t1.uid)
-    assert by_uid.dimensions == (192, 192, 175)
-    np.testing.assert_allclose(by_uid.spacing, (1.146, 1.146, 1.006), rtol=0.01)
+    assert by_uid.dimensions == (192, 192, 176)  # 1 mm slices, one missing
+    np.testing.assert_allclose(by_uid.spacing, (1.146, 1.146, 1.0), rtol=0.01)
     with pytest.warns(LoadWarning):
         by_index = load(found, series=list(found).index(t1))
     assert by_index.metadata["series_uid"] == t1.uid
@@ -100,8 +101,19 @@ def test_uneven_spacing_warns_with_measured_range(shared_data, which, low, high)
         v = load(found, series=uid)
     (text,) = v.metadata["warnings"]
     assert f"gaps from {low:g} to {high:g} mm" in text and "missing slices" in text
+    assert f"resampled onto even {low:g} mm slices" in text
     assert any(text in str(w.message) for w in caught)
-    assert v.dimensions[2] == found.select(uid).slices  # the volume is still returned
+    assert v.metadata["grid"]["resampled"] and v.metadata["grid"]["irregular"] == ["uneven slice spacing"]
+    # every stored slice sits on the even grid unchanged; the missing one is bridged by the
+    # mean of its neighbours
+    with pytest.warns(LoadWarning, match="used as the volume's slice spacing"):
+        raw = load(found, series=uid, raw_grid=True)
+    assert raw.dimensions[2] == found.select(uid).slices and not raw.metadata["grid"]["resampled"]
+    assert v.dimensions[2] == raw.dimensions[2] + 1 and np.allclose(v.origin, raw.origin, atol=1e-6)
+    same = [next(K for K in range(v.dimensions[2]) if np.array_equal(v.array[K], s)) for s in raw.array]
+    (gap,) = [K for K in range(v.dimensions[2]) if K not in same]
+    bridge = (v.array[gap - 1].astype(float) + v.array[gap + 1]) / 2
+    assert same == sorted(same) and np.abs(v.array[gap] - bridge).max() <= 0.5
 
 
 def test_window_comes_from_the_middle_image(shared_data):

@@ -68,7 +68,7 @@ def test_folder_of_volume_files_names_them(shared_data):
 
 def test_series_with_a_truncated_slice_still_loads(tmp_path, shared_data):
     """A bad file inside a series: it is listed with its reason, the rest of the series loads
-    and the hole it leaves is reported as a missing slice."""
+    and the hole it leaves is reported as a missing slice and bridged on the even grid."""
     source = sorted((shared_data / "ct-head-64-dicom").glob("CTHead*.dcm"), key=lambda p: int(p.stem[6:]))
     for p in source[:20]:
         shutil.copy(p, tmp_path / p.name)
@@ -79,7 +79,8 @@ def test_series_with_a_truncated_slice_still_loads(tmp_path, shared_data):
     ]
     with pytest.warns(LoadWarning, match=r"gaps from 1.5 to 3 mm .* 1 gap\(s\) .* missing slices"):
         v = load(found)
-    assert v.dimensions == (64, 64, 19)
+    assert v.dimensions == (64, 64, 20) and v.spacing[2] == pytest.approx(1.5)
+    assert v.metadata["grid"]["source_dims"] == [64, 64, 19]
 
 
 def test_series_selection_errors(shared_data):

@@ -1,7 +1,7 @@
 """``fcvr info PATH|--sample NAME [--series S] [--json]``: what a scan holds, without identifiers.
 
 Prints dimensions, spacing, origin, direction, data type, value range, modality, number of files,
-the DICOM series found (UID, description, modality, slices, dims), unreadable files and warnings.
+the grid (shear angle, slice spacing variation, resampled or not), the DICOM series found (UID, description, modality, slices, dims), unreadable files and warnings.
 Patient identifiers are never read into the output: only ``Volume.metadata`` (which holds none)
 and the geometry are printed.
 """
@@ -66,6 +66,18 @@ def _plain(value: Any) -> str:
     return f"{value:g}" if isinstance(value, float) else str(value)
 
 
+def _grid(g: dict[str, Any]) -> str:
+    """``metadata["grid"]`` in words: what was done, then what was measured."""
+    if g["resampled"]:
+        done = (
+            f"resampled onto a regular grid ({', '.join(g['irregular'])}) from "
+            f"{' x '.join(map(str, g['source_dims']))} stored voxels"
+        )
+    else:
+        done = "as stored" + (f" although {', '.join(g['irregular'])} (raw grid)" if g.get("irregular") else "")
+    return f"{done}; shear {g['shear_deg']:g}°, slice spacing varies {100 * g['spacing_variation']:.3g} %"
+
+
 def _text(r: dict[str, Any]) -> str:
     lines = [
         f"path:        {r['path']}",
@@ -80,7 +92,11 @@ def _text(r: dict[str, Any]) -> str:
         f"modality:    {r['modality'] or '-'}",
         f"files:       {r['files']}",
     ]
-    lines += [f"{k + ':':<12} {_plain(v)}" for k, v in r["metadata"].items() if k != "series_uid"]
+    lines += [
+        f"{k + ':':<12} {_grid(v) if k == 'grid' else _plain(v)}"
+        for k, v in r["metadata"].items()
+        if k != "series_uid"
+    ]
     if "series" in r:
         lines.append(f"series ({len(r['series'])}):")
         for i, s in enumerate(r["series"]):
@@ -102,7 +118,7 @@ def run(args: argparse.Namespace) -> int:
     scan = scan_dicom(path, progress=progress) if Path(path).is_dir() else None
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", LoadWarning)  # they are part of the report below
-        volume = load(scan or path, series_argument(args), progress=progress)
+        volume = load(scan or path, series_argument(args), progress=progress, raw_grid=args.raw_grid)
     report = describe(volume, scan)
     print(json.dumps(report, indent=2) if args.json else _text(report))
     return 0

@@ -13,11 +13,15 @@ from ..volume import Volume
 
 
 def add_source_arguments(parser: argparse.ArgumentParser, required: bool = True) -> None:
-    """``PATH | --sample NAME`` and ``--series S``."""
+    """``PATH | --sample NAME``, ``--series S`` and ``--raw-grid``."""
     parser.add_argument("path", nargs="?", type=Path, help="DICOM folder or volume file")
     parser.add_argument("--sample", metavar="NAME", help="an embedded sample (see `fcvr samples`)")
     parser.add_argument(
         "--series", metavar="S", help="DICOM series: its UID or its index in `fcvr info`"
+    )
+    parser.add_argument(
+        "--raw-grid", action="store_true",
+        help="keep a sheared (gantry tilt) or unevenly spaced grid as stored instead of resampling it",
     )
     parser.set_defaults(_source_required=required)
 
@@ -51,7 +55,9 @@ def load_source(args: argparse.Namespace, command: str) -> Volume:
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", LoadWarning)
-        volume = load(source_path(args), series=series_argument(args), progress=terminal_progress())
+        volume = load(
+            source_path(args), series=series_argument(args), progress=terminal_progress(), raw_grid=args.raw_grid
+        )
     for text in volume.metadata.get("warnings", []):
         print(f"fcvr {command}: warning: {text}", file=sys.stderr)
     return volume

@@ -41,6 +41,7 @@ def load(
     *,
     memory_budget: int | str | None = None,
     progress: ProgressCallback | None = None,
+    raw_grid: bool = False,
 ) -> Volume:
     """Load a volume from a DICOM folder or file, NRRD/NHDR, NIfTI (.nii, .nii.gz), MetaImage
     (.mha, .mhd) or VTK image data (.vti).
@@ -59,6 +60,10 @@ def load(
     progress : callable, optional
         ``progress(done, total, stage)`` with stage ``"scan"`` (files looked at) or ``"read"``
         (slices read).
+    raw_grid : bool
+        Keep a sheared or unevenly spaced grid as stored (the shear dropped, the mean slice gap)
+        instead of resampling it onto a regular grid in patient space (the default; see
+        ``docs/loading.md``). ``metadata["grid"]`` says what was measured and done.
 
     Returns
     -------
@@ -86,7 +91,7 @@ def load(
     if found or path.is_dir():
         found = found or scan_dicom(path, progress=progress)
         chosen = found.select(series)
-        volume = read_series(chosen, path, budget=budget, progress=progress, messages=messages)
+        volume = read_series(chosen, path, budget=budget, progress=progress, messages=messages, raw_grid=raw_grid)
         volume.metadata["series_index"] = found.series.index(chosen)
     elif not path.is_file():
         raise VolumeLoadError(
@@ -97,9 +102,9 @@ def load(
     elif format_of(path) == "VTK XML image":
         volume = read_vti(path, budget=budget, progress=progress)
     elif format_of(path):
-        volume = read_sitk_file(path, budget=budget, progress=progress, messages=messages)
+        volume = read_sitk_file(path, budget=budget, progress=progress, messages=messages, raw_grid=raw_grid)
     else:
-        volume = _load_dicom_file(path, budget, progress, messages)
+        volume = _load_dicom_file(path, budget, progress, messages, raw_grid)
     volume.metadata.setdefault("source", str(path))
     volume = finish(volume, messages, path)
     log.info(
@@ -113,13 +118,15 @@ def load(
     return volume
 
 
-def _load_dicom_file(path: Path, budget: int, progress: ProgressCallback | None, messages: list[str]) -> Volume:
+def _load_dicom_file(
+    path: Path, budget: int, progress: ProgressCallback | None, messages: list[str], raw_grid: bool
+) -> Volume:
     """A file without a known suffix: a DICOM file (multi-frame for a volume), else any format
     ITK recognises by content."""
     try:
         one = series_of_file(path)
     except VolumeLoadError as exc:
         if exc.reason.startswith("not a DICOM file"):
-            return read_sitk_file(path, budget=budget, progress=progress, messages=messages)
+            return read_sitk_file(path, budget=budget, progress=progress, messages=messages, raw_grid=raw_grid)
         raise
-    return read_series(one, path.parent, budget=budget, progress=progress, messages=messages)
+    return read_series(one, path.parent, budget=budget, progress=progress, messages=messages, raw_grid=raw_grid)

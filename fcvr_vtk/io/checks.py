@@ -60,6 +60,15 @@ def check_shape(
         )
 
 
+def nifti_head(path: Path) -> tuple[bytes, str]:
+    """The first 540 bytes of a NIfTI-1 or -2 file (gzipped or not) and their byte order for
+    :mod:`struct` ("<" or ">"); OSError, EOFError or struct.error when they cannot be read."""
+    opener = gzip.open if path.name.lower().endswith(".gz") else open
+    with opener(path, "rb") as f:
+        head = f.read(540)
+    return head, "<" if struct.unpack("<i", head[:4])[0] in (348, 540) else ">"
+
+
 def check_nifti_complete(path: Path) -> None:
     """Raise when a NIfTI file holds fewer bytes than its header describes.
 
@@ -69,10 +78,7 @@ def check_nifti_complete(path: Path) -> None:
     """
     opener = gzip.open if path.name.lower().endswith(".gz") else open
     try:
-        with opener(path, "rb") as f:
-            head = f.read(540)
-        first = struct.unpack("<i", head[:4])[0]
-        endian = "<" if first in (348, 540) else ">"
+        head, endian = nifti_head(path)
         if struct.unpack(endian + "i", head[:4])[0] == 348:
             dims = struct.unpack(endian + "8h", head[40:56])
             bitpix = struct.unpack(endian + "h", head[72:74])[0]
@@ -111,16 +117,19 @@ def _gzip_size(path: Path, expected: int) -> int:
     return count
 
 
-def slice_spacing_warning(gaps: np.ndarray) -> str | None:
-    """A warning about uneven or missing slices from the gaps (mm) between consecutive slices."""
+def slice_spacing_warning(gaps: np.ndarray, resampled_to: float | None = None) -> str | None:
+    """A warning about uneven or missing slices from the gaps (mm) between consecutive slices;
+    ``resampled_to`` is the even slice spacing the volume was resampled onto, None when it keeps
+    the mean gap."""
     lo, hi, mean = float(gaps.min()), float(gaps.max()), float(gaps.mean())
     if hi - lo <= UNEVEN_SPACING_TOLERANCE * mean:
         return None
     missing = int(np.count_nonzero(gaps > MISSING_SLICE_FACTOR * np.median(gaps)))
-    text = (
-        f"uneven slice spacing: gaps from {lo:.4g} to {hi:.4g} mm (mean {mean:.4g} mm, used as "
-        "the volume's slice spacing, so distances across the uneven gaps are not exact)"
-    )
+    text = f"uneven slice spacing: gaps from {lo:.4g} to {hi:.4g} mm (mean {mean:.4g} mm"
+    if resampled_to is None:
+        text += ", used as the volume's slice spacing, so distances across the uneven gaps are not exact)"
+    else:
+        text += f"); resampled onto even {resampled_to:.4g} mm slices from the true slice positions"
     if missing:
         text += f"; {missing} gap(s) over {MISSING_SLICE_FACTOR}x the median look like missing slices"
     return text

@@ -2,7 +2,8 @@
 
 GDCM (through SimpleITK) applies Rescale Slope/Intercept, so CT comes out in HU. The slice
 geometry of a multi-file series is rebuilt from every slice's ImagePositionPatient rather than
-from the first two, so uneven spacing, missing slices and repeated positions (4-D) are detected.
+from the first two, so uneven spacing, missing slices, repeated positions (4-D) and shear (gantry
+tilt) are detected; sheared and uneven series are resampled (:mod:`.regular_grid`).
 """
 
 from __future__ import annotations
@@ -16,11 +17,12 @@ import SimpleITK as sitk
 from ..errors import VolumeLoadError
 from ..volume import PatientIdentity, Volume
 from .budget import check_budget
-from .checks import check_shape, slice_spacing_warning
+from .checks import check_shape
 from .dicom_header import open_header, tag_numbers, tag_text, unreadable_reason
 from .dicom_scan import SeriesInfo
-from .image import ProgressCallback, attach_progress, bytes_per_voxel, itk_reason
+from .image import ProgressCallback, array_of, attach_progress, bytes_per_voxel, itk_reason
 from .image import quiet_itk, quiet_native_stderr, volume_from_image
+from .regular_grid import SliceGrid, place
 
 _IDENTITY_TAGS = {
     "name": "0010|0010",
@@ -104,15 +106,14 @@ def _pixel_reason(path: Path, exc: RuntimeError) -> str:
     return reason
 
 
-def _restack(image: sitk.Image, positions: np.ndarray, where: Path, messages: list[str]) -> sitk.Image:
-    """Put the slices in order along the normal, keep one volume of a 4-D series, and set the
-    slice spacing to the mean gap and the origin to the first slice (ITK uses the first two)."""
+def _stack(image: sitk.Image, positions: np.ndarray, where: Path, messages: list[str]):
+    """The slices in order along the normal (one volume of a 4-D series) and where each lies:
+    ``(array[k, j, i], SliceGrid)``, or None when some slice has no position."""
     d = np.asarray(image.GetDirection()).reshape(3, 3)
-    normal = np.cross(d[:, 0], d[:, 1])
     if np.isnan(positions).any():
         messages.append("some slices have no ImagePositionPatient: slice order and spacing are the scanner's file order")
-        return image
-    depth = positions @ normal
+        return None
+    depth = positions @ np.cross(d[:, 0], d[:, 1])
     uniq, first, counts = np.unique(np.round(depth, 3), return_index=True, return_counts=True)
     if counts.max() > 1:
         messages.append(
@@ -122,20 +123,18 @@ def _restack(image: sitk.Image, positions: np.ndarray, where: Path, messages: li
         )
     keep = first  # np.unique sorts by depth; first = earliest file at each depth
     check_shape(where, (*image.GetSize()[:2], len(keep)), 1)
+    array = array_of(image)
     if not np.array_equal(keep, np.arange(len(depth))):
-        array = sitk.GetArrayViewFromImage(image)[keep]
-        fixed = sitk.GetImageFromArray(array)
-        fixed.SetSpacing(image.GetSpacing())
-        image = fixed
-    gaps = np.diff(depth[keep])
-    warning = slice_spacing_warning(gaps)
-    if warning:
-        messages.append(warning)
-    sx, sy, _ = image.GetSpacing()
-    image.SetSpacing((sx, sy, float(gaps.mean())))
-    image.SetOrigin(tuple(positions[keep[0]]))
-    image.SetDirection(tuple(np.column_stack([d[:, 0], d[:, 1], normal]).ravel()))
-    return image
+        array = array[keep]
+    sx, sy = image.GetSpacing()[:2]
+    grid = SliceGrid(positions[keep], np.column_stack([d[:, 0] * sx, d[:, 1] * sy]), image.GetSize()[:2])
+    return array, grid
+
+
+def _shear_source(tags: sitk.ImageFileReader) -> str:
+    tilt = tag_numbers(tag_text(tags, "0018|1120"))
+    said = f" (GantryDetectorTilt (0018,1120): {tilt[0]:g}°)" if tilt and tilt[0] else ""
+    return f"the slices' ImagePositionPatient (0020,0032){said}"
 
 
 def read_series(
@@ -145,8 +144,11 @@ def read_series(
     budget: int,
     progress: ProgressCallback | None,
     messages: list[str],
+    raw_grid: bool = False,
 ) -> Volume:
-    """Check, read and place one series; ``messages`` collects the warnings."""
+    """Check, read and place one series; ``messages`` collects the warnings. A sheared or
+    unevenly spaced series is resampled onto a regular grid unless ``raw_grid``
+    (:func:`.regular_grid.place`)."""
     where = series.files[0] if len(series.files) == 1 else folder
     check_shape(where, series.dims, series.components, series.photometric)
     pixels = len(series.files) * (1 if len(series.files) > 1 else series.dims[2])
@@ -155,8 +157,6 @@ def read_series(
     # anatomy carries a useless one (HFDL of the four-position MR: centre 4, width 8)
     tags = open_header(series.files[len(series.files) // 2])
     image, positions = _execute(series, progress, folder)
-    if positions is not None:
-        image = _restack(image, positions, where, messages)
     size = image.GetSize()
     check_shape(where, size if len(size) == 3 else (*size, 1), image.GetNumberOfComponentsPerPixel(), series.photometric)
     metadata = {
@@ -166,4 +166,19 @@ def read_series(
         "files": len(series.files),
         **_value_metadata(tags, series.modality),
     }
-    return volume_from_image(image, modality=series.modality, metadata=metadata, identity=_identity(tags))
+    stacked = _stack(image, positions, where, messages) if positions is not None else None
+    if stacked is None:
+        return volume_from_image(image, modality=series.modality, metadata=metadata, identity=_identity(tags))
+    placed = place(
+        *stacked, raw_grid=raw_grid, budget=budget, where=where, messages=messages,
+        shear_source=_shear_source(tags),
+    )
+    return Volume(
+        placed.array,
+        spacing=placed.spacing,
+        origin=placed.origin,
+        direction=placed.direction,
+        modality=series.modality,
+        metadata={**metadata, "grid": placed.metadata},
+        identity=_identity(tags),
+    )

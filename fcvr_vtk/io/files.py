@@ -7,16 +7,19 @@ warning naming it; only that volume is read from the file where the format allow
 
 from __future__ import annotations
 
+import struct
 from pathlib import Path
 
+import numpy as np
 import SimpleITK as sitk
 
 from ..errors import VolumeLoadError
 from ..volume import Volume
 from .budget import check_budget
-from .checks import check_nifti_complete, check_shape
+from .checks import check_nifti_complete, check_shape, nifti_head
 from .image import (
     ProgressCallback,
+    array_of,
     attach_progress,
     bytes_per_voxel,
     itk_reason,
@@ -24,6 +27,7 @@ from .image import (
     quiet_native_stderr,
     volume_from_image,
 )
+from .regular_grid import RegularGrid, SliceGrid, measure, place
 
 #: suffix -> format name for the metadata (anything else is left to ITK to recognise)
 FORMATS = {
@@ -36,6 +40,12 @@ FORMATS = {
     ".vti": "VTK XML image",
 }
 
+#: what holds a file format's voxel-to-world matrix, for messages about a sheared one
+_MATRIX_NAME = {"NRRD": "space directions", "MetaImage": "TransformMatrix"}
+
+#: RAS (NIfTI) to LPS (ITK, DICOM)
+_RAS_TO_LPS = np.diag([-1.0, -1.0, 1.0])
+
 #: the ITK ImageIO of each format, named up front: it spares ITK asking every IO it knows
 #: whether it can read the file, twice (header, then voxels)
 _IMAGE_IO = {"NRRD": "NrrdImageIO", "NIfTI": "NiftiImageIO", "MetaImage": "MetaImageIO"}
@@ -47,10 +57,60 @@ def format_of(path: Path) -> str:
     return FORMATS.get(".nii.gz" if name.endswith(".nii.gz") else path.suffix.lower(), "")
 
 
+def nifti_sform(path: Path) -> tuple[np.ndarray, np.ndarray] | None:
+    """The sform of a NIfTI-1/-2 file as (3x3 matrix, origin) in LPS; None when the file sets no
+    sform (sform_code 0) or it is not finite (that case is the loader's checks' to refuse).
+
+    Read here because ITK drops a sform that is not a rotation times a diagonal and silently
+    uses the qform instead, which loses the shear.
+    """
+    try:
+        head, endian = nifti_head(path)
+        if struct.unpack(endian + "i", head[:4])[0] == 348:
+            code = struct.unpack(endian + "h", head[254:256])[0]
+            rows = struct.unpack(endian + "12f", head[280:328])
+        else:
+            code = struct.unpack(endian + "i", head[348:352])[0]
+            rows = struct.unpack(endian + "12d", head[400:496])
+    except (OSError, EOFError, struct.error):
+        return None
+    srow = _RAS_TO_LPS @ np.asarray(rows, float).reshape(3, 4)
+    if code <= 0 or not np.isfinite(srow).all():
+        return None
+    return srow[:, :3], srow[:, 3]
+
+
+def _voxel_to_world(path: Path, kind: str, image: sitk.Image) -> tuple[np.ndarray, np.ndarray, str]:
+    """The file's own voxel-to-world matrix and origin (LPS), and what holds them."""
+    if kind == "NIfTI" and (sform := nifti_sform(path)) is not None:
+        return *sform, "the sform (srow_x/y/z; ITK would fall back to the qform)"
+    direction = np.asarray(image.GetDirection(), float).reshape(3, 3)
+    matrix = direction * np.asarray(image.GetSpacing(), float)
+    return matrix, np.asarray(image.GetOrigin(), float), f"the {_MATRIX_NAME.get(kind, 'direction matrix')}"
+
+
+def _place_sheared(
+    path: Path, kind: str, image: sitk.Image, budget: int, messages: list[str], raw_grid: bool
+) -> RegularGrid | None:
+    """The voxels on a regular grid when the file's voxel-to-world matrix is sheared; None when
+    it is not (or not a usable matrix at all, which :class:`Volume` refuses)."""
+    matrix, origin, source = _voxel_to_world(path, kind, image)
+    if not np.isfinite(matrix).all() or np.linalg.cond(matrix) > 1e8:
+        return None
+    grid = SliceGrid.affine(matrix, origin, image.GetSize())
+    if not measure(grid).sheared:
+        return None
+    return place(
+        array_of(image), grid, raw_grid=raw_grid, budget=budget, where=path, messages=messages,
+        shear_source=source,
+    )
+
+
 def read_sitk_file(
-    path: Path, *, budget: int, progress: ProgressCallback | None, messages: list[str]
+    path: Path, *, budget: int, progress: ProgressCallback | None, messages: list[str], raw_grid: bool = False
 ) -> Volume:
-    """Read ``path`` with SimpleITK's ImageFileReader after checking its header."""
+    """Read ``path`` with SimpleITK's ImageFileReader after checking its header; a sheared
+    voxel-to-world matrix is resampled onto a regular grid unless ``raw_grid``."""
     kind = format_of(path)
     reader = sitk.ImageFileReader()
     reader.SetFileName(str(path))
@@ -85,4 +145,11 @@ def read_sitk_file(
             image = reader.Execute()
     except RuntimeError as exc:
         raise VolumeLoadError(path, f"truncated or corrupt {kind or 'image'} file: {itk_reason(exc)}") from None
-    return volume_from_image(image, metadata={"format": kind or reader.GetImageIO(), "files": 1})
+    metadata = {"format": kind or reader.GetImageIO(), "files": 1}
+    placed = _place_sheared(path, kind, image, budget, messages, raw_grid)
+    if placed is None:
+        return volume_from_image(image, metadata=metadata)
+    return Volume(
+        placed.array, spacing=placed.spacing, origin=placed.origin, direction=placed.direction,
+        metadata={**metadata, "grid": placed.metadata},
+    )
