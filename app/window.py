@@ -8,9 +8,10 @@ from pyvistaqt import QtInteractor
 import fcvr_vtk
 from fcvr_vtk import presets
 from fcvr_vtk.initial_scene import in_hounsfield_units, initial_scene
-from fcvr_vtk.scene import Lines, Scene
+from fcvr_vtk.scene import Lines, Scene, TimeCritical
 
 from .controls import ValueSlider, check, combo
+from .interaction_speed import InteractionSpeed
 from .line_follow import LineFollower
 
 SHADING_MODELS = ["phong", "tone", "cel"]
@@ -46,11 +47,14 @@ class MainWindow(QtWidgets.QMainWindow):
         self.lines = LineFollower(self.view, volume, scene, parent=self)
         self.handle = fcvr_vtk.add_focus_context(self.view, volume, scene)
         self.view.reset_camera()
+        self.speed = InteractionSpeed(self.view, self.handle, parent=self)
 
         lo, hi = volume.value_range
         self.iso = ValueSlider(lo, hi, "HU" if in_hounsfield_units(volume) else "")
         self.iso.set_value(scene.focus.iso)
         self.iso.valueChanged.connect(self._set_iso)
+        self.iso.slider.sliderPressed.connect(self.speed.begin)
+        self.iso.slider.sliderReleased.connect(self.speed.end)
         self.preset = combo(presets.preset_names(), self._set_preset)
         if preset:
             with QtCore.QSignalBlocker(self.preset):
@@ -69,6 +73,23 @@ class MainWindow(QtWidgets.QMainWindow):
         form.addRow("Shading", self.shading)
         form.addRow("Lines", self.contours)
         form.addRow("", self.suggestive)
+        self.hold_fps = check(
+            "Hold the frame rate while interacting",
+            scene.time_critical.interactive,
+            self._set_hold_fps,
+        )
+        self.target_fps = QtWidgets.QDoubleSpinBox()
+        self.target_fps.setRange(0.5, 120.0)
+        self.target_fps.setDecimals(1)
+        self.target_fps.setSuffix(" fps")
+        self.target_fps.setValue(scene.time_critical.target_fps)
+        self.target_fps.valueChanged.connect(self._set_target_fps)
+        self.speed_readout = QtWidgets.QLabel(self.speed.still_text())
+        self.speed_readout.setWordWrap(True)
+        self.speed.readout.connect(self.speed_readout.setText)
+        form.addRow("Speed", self.hold_fps)
+        form.addRow("Target", self.target_fps)
+        form.addRow(self.speed_readout)
         self.status = QtWidgets.QLabel()
         self.status.setWordWrap(True)
         form.addRow(self.status)
@@ -95,10 +116,18 @@ class MainWindow(QtWidgets.QMainWindow):
 
         return set_kind
 
+    def _set_hold_fps(self, on: bool) -> None:
+        self.scene.time_critical.interactive = on
+
+    def _set_target_fps(self, fps: float) -> None:
+        self.scene.time_critical.target_fps = fps
+
     def _set_preset(self, name: str) -> None:
-        """Take the preset's look, fitted to the scan; the view and the line choices stay."""
+        """Take the preset's look, fitted to the scan; the view, the line choices and the speed
+        settings stay."""
         chosen = initial_scene(self.volume, name)
         chosen.lines = Lines.from_dict(self.scene.lines.to_dict())
+        chosen.time_critical = TimeCritical.from_dict(self.scene.time_critical.to_dict())
         self.scene.update_from(chosen, keep_camera=True)
 
     # -- scene -> widgets ----------------------------------------------------------------
@@ -109,8 +138,15 @@ class MainWindow(QtWidgets.QMainWindow):
         if path in ("", "focus") or path.startswith("focus.shading"):
             with QtCore.QSignalBlocker(self.shading):
                 self.shading.setCurrentText(self.scene.focus.shading)
+        tc = self.scene.time_critical
+        with QtCore.QSignalBlocker(self.target_fps):
+            self.target_fps.setValue(tc.target_fps)
         lines = self.scene.lines
-        for box, on in ((self.contours, lines.contours), (self.suggestive, lines.suggestive)):
+        for box, on in (
+            (self.contours, lines.contours),
+            (self.suggestive, lines.suggestive),
+            (self.hold_fps, tc.interactive),
+        ):
             with QtCore.QSignalBlocker(box):
                 box.setChecked(on)
         self._show_warnings()
@@ -120,6 +156,7 @@ class MainWindow(QtWidgets.QMainWindow):
 
     def closeEvent(self, event) -> None:  # noqa: N802 (Qt name)
         self._unobserve()
+        self.speed.close()
         self.lines.close()
         self.view.close()
         super().closeEvent(event)

@@ -1,8 +1,9 @@
 """The Scene: everything a focus + context rendering depends on, as plain observable data.
 
-A :class:`Scene` holds five sections: ``focus`` (the isosurface), ``context`` (the volume around
-it), ``sampling`` (the ray step), ``camera`` (:class:`fcvr_vtk.camera.Camera`) and ``lines``
-(object-space line drawings). Sections are dataclasses with no VTK or Qt object inside; every
+A :class:`Scene` holds seven sections: ``focus`` (the isosurface), ``context`` (the volume around
+it), ``sampling`` (the ray step), ``camera`` (:class:`fcvr_vtk.camera.Camera`), ``lines``
+(object-space line drawings), ``time_critical`` (holding a frame rate) and ``adaptive``
+(image-space adaptive sampling). Sections are dataclasses with no VTK or Qt object inside; every
 assignment is validated at once and raises :class:`~fcvr_vtk.errors.SceneError` naming the field.
 
 Observing changes
@@ -51,6 +52,8 @@ __all__ = [
     "Sampling",
     "SceneCamera",
     "Lines",
+    "TimeCritical",
+    "Adaptive",
     "Scene",
 ]
 
@@ -59,6 +62,7 @@ SHADING_MODELS = ("phong", "tone", "cel")
 GRADIENT_ESTIMATORS = ("central", "sobel")
 REFINEMENT_METHODS = ("secant", "bisection")
 LINE_MODES = ("full", "interactive", "auto")
+CORRECTION_MODES = ("loop", "off")
 
 Color = tuple[float, float, float]
 Observer = Callable[[str], None]
@@ -411,17 +415,104 @@ class Lines(_Section):
     depth_tolerance: float = dataclasses.field(default=1.0, metadata=_check(_number(0.0, 16.0)))
 
 
+def _dilation(path: str, value: Any) -> int:
+    k = _integer(0, 15)(path, value)
+    if k % 2 == 0 and k != 0:
+        raise SceneError(f"{path} must be 0 or an odd filter size (3, 5, 7, ...), got {k}")
+    return k
+
+
+@dataclasses.dataclass(repr=False)
+class TimeCritical(_Section):
+    """Time-critical sampling (thesis §4.2): the ray step, then the image resolution, follow the
+    measured frame time so that frames arrive at ``target_fps`` (see
+    :mod:`fcvr_vtk.sampling.controller`).
+
+    Attributes
+    ----------
+    interactive : bool
+        Hold the target while the user interacts (drag, wheel); when the interaction ends the
+        next frame is at full quality (``sampling.step``, full resolution). On by default.
+    still : bool
+        Hold the target for every frame, still ones included (off by default: a still frame
+        is rendered at ``sampling.step``).
+    target_fps : float
+        Frames per second to hold (0.5–120, default 10).
+    coarsest_step : float
+        The coarsest ray step in voxels the controller may use (the minimum rate); its finest
+        is ``sampling.step``.
+    min_resolution : float
+        The smallest fraction of the full image size per axis, used only at the coarsest step
+        (0.1–1; 0.25 renders a quarter of the width and height and scales it up).
+    gain : float
+        The fraction of Eq 4.1's correction applied per frame, in log space (1: the thesis's
+        undamped rule; smaller is steadier and slower to follow).
+    """
+
+    _section: ClassVar[str] = "time_critical"
+
+    interactive: bool = dataclasses.field(default=True, metadata=_check(_flag))
+    still: bool = dataclasses.field(default=False, metadata=_check(_flag))
+    target_fps: float = dataclasses.field(default=10.0, metadata=_check(_number(0.5, 120.0)))
+    coarsest_step: float = dataclasses.field(default=6.0, metadata=_check(_number(0.05, 16.0)))
+    min_resolution: float = dataclasses.field(
+        default=0.25, metadata=_check(_number(0.1, 1.0))
+    )
+    gain: float = dataclasses.field(default=0.7, metadata=_check(_number(0.05, 1.0)))
+
+
+@dataclasses.dataclass(repr=False)
+class Adaptive(_Section):
+    """Image-space adaptive sampling (thesis §4.3): rays through the pixels that mattered in the
+    previous frame march at the high rate, the others at ``1 / ratio`` of it.
+
+    Attributes
+    ----------
+    enabled : bool
+        A feature switch (the shader code is absent when off); off by default.
+    threshold : float
+        A pixel is important when its final alpha exceeded this (default 0.05, Table 4.3);
+        focus-surface pixels always do.
+    dilation : int
+        The importance map is dilated by a k × k filter (0: none; 3, 5, 7 as in §4.3.1.4).
+    ratio : float
+        High rate / low rate (2–16, default 4).
+    correction : {"loop", "off"}
+        "loop": a low-rate ray whose alpha reaches ``threshold`` goes back one sample and
+        continues at the high rate (Algorithm 1); "off": it stays at the low rate.
+    motion : bool
+        Adapt the dilation to the camera motion (beyond the thesis, its §6.2.1): none while
+        zooming out, stretched along the image motion while rotating or panning.
+    """
+
+    _section: ClassVar[str] = "adaptive"
+
+    enabled: bool = dataclasses.field(default=False, metadata=_check(_flag))
+    threshold: float = dataclasses.field(
+        default=0.05, metadata=_check(_number(0.0, 1.0, lo_open=True))
+    )
+    dilation: int = dataclasses.field(default=5, metadata=_check(_dilation))
+    ratio: float = dataclasses.field(default=4.0, metadata=_check(_number(2.0, 16.0)))
+    correction: str = dataclasses.field(
+        default="loop", metadata=_check(_choice(*CORRECTION_MODES))
+    )
+    motion: bool = dataclasses.field(default=True, metadata=_check(_flag))
+
+
 _SECTIONS: dict[str, type[_Section]] = {
     "focus": Focus,
     "context": Context,
     "sampling": Sampling,
     "camera": SceneCamera,
     "lines": Lines,
+    "time_critical": TimeCritical,
+    "adaptive": Adaptive,
 }
 
 
 class Scene:
-    """A focus + context scene: ``focus``, ``context``, ``sampling``, ``camera``, ``lines``.
+    """A focus + context scene: ``focus``, ``context``, ``sampling``, ``camera``, ``lines``,
+    ``time_critical``, ``adaptive``.
 
     Sections may be given as section objects or as dicts of their fields.
 
@@ -439,6 +530,8 @@ class Scene:
     sampling: Sampling
     camera: SceneCamera
     lines: Lines
+    time_critical: TimeCritical
+    adaptive: Adaptive
 
     def __init__(
         self,
@@ -447,6 +540,8 @@ class Scene:
         sampling: Sampling | dict | None = None,
         camera: Camera | dict | None = None,
         lines: Lines | dict | None = None,
+        time_critical: TimeCritical | dict | None = None,
+        adaptive: Adaptive | dict | None = None,
     ) -> None:
         object.__setattr__(self, "_observers", [])
         object.__setattr__(self, "_muted", False)
@@ -456,6 +551,8 @@ class Scene:
             "sampling": sampling,
             "camera": camera,
             "lines": lines,
+            "time_critical": time_critical,
+            "adaptive": adaptive,
         }
         for name, value in given.items():
             setattr(self, name, _SECTIONS[name]() if value is None else value)

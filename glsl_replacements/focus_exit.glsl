@@ -12,7 +12,7 @@
     // offset, the depth the surface spans over fc_depthSlope pixels (large where the surface is
     // seen edge-on), so lines drawn on the surface pass the depth test; 0 and 0 give the exact depth.
     float fc_tan = sqrt(max(1.0 - fc_facing * fc_facing, 0.0)) / max(fc_facing, 0.05);
-    float fc_behind = (fc_depthBias + fc_depthSlope * fc_pixelMM * fc_tan) / in_sampleDistance;
+    float fc_behind = (fc_depthBias + fc_depthSlope * fc_pixelMM * fc_tan) / (in_sampleDistance * fc_rayStep);
     fc_focusDepth = fc_windowDepth(fc_p + g_dirStep * fc_behind);
     if (fc_layerMode != 0)
     {

@@ -44,6 +44,21 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument(
         "--lines", metavar="KINDS", help="line drawings over the image: contours,suggestive"
     )
+    p.add_argument(
+        "--adaptive",
+        action="store_true",
+        help="image-space adaptive sampling: the image is the frame after a uniform high-rate "
+        "one of the same view, sampled from its importance map; the report gets the "
+        "detected / corrected / missed statistics against that frame",
+    )
+    p.add_argument("--ratio", type=float, metavar="R", help="adaptive: high / low rate (>= 2)")
+    p.add_argument("--dilation", type=int, metavar="K", help="adaptive: k x k dilation (0, 3, 5...)")
+    p.add_argument(
+        "--diagnostics",
+        type=Path,
+        metavar="DIR",
+        help="adaptive: write importance.png, rate.png and classification.png into DIR",
+    )
     p.add_argument("--scene", type=Path, metavar="FILE", help="a scene JSON file to start from")
     p.add_argument("-o", "--output", type=Path, required=True, metavar="OUT.png")
     p.add_argument("--report", type=Path, metavar="OUT.json", help="write parameters and timings")
@@ -74,6 +89,14 @@ def _scene(args: argparse.Namespace, volume) -> Scene:
         scene.camera.elevation = args.elevation
     if args.step is not None:
         scene.sampling.step = args.step
+    if args.adaptive:
+        scene.adaptive.enabled = True
+    elif args.ratio is not None or args.dilation is not None or args.diagnostics is not None:
+        raise FcvrError("--ratio, --dilation and --diagnostics need --adaptive")
+    if args.ratio is not None:
+        scene.adaptive.ratio = args.ratio
+    if args.dilation is not None:
+        scene.adaptive.dilation = args.dilation
     if args.lines:
         kinds = {k.strip() for k in args.lines.split(",") if k.strip()}
         unknown = kinds - {"contours", "suggestive"}
@@ -120,6 +143,8 @@ def _check_output(args: argparse.Namespace) -> tuple[int, int]:
     for path in (args.output, args.report):
         if path is not None and not path.parent.is_dir():
             raise FcvrError(f"cannot write {path}: there is no folder {path.parent}")
+    if args.diagnostics is not None and not args.diagnostics.is_dir():
+        raise FcvrError(f"--diagnostics {args.diagnostics}: there is no such folder")
     return width, height
 
 
@@ -136,9 +161,16 @@ def run(args: argparse.Namespace) -> int:
     path = source_path(args)
     volume = load_source(args, "render")
     scene = _scene(args, volume)
+    adaptive = None
     with OffscreenRenderer(volume, scene, (width, height)) as renderer:
         renderer.set_lines(_lines(volume, scene))
-        result = renderer.render(layers=False)
+        if scene.adaptive.enabled:
+            from ..render.adaptive_check import adaptive_frame
+
+            adaptive = adaptive_frame(renderer)
+            result = adaptive.result
+        else:
+            result = renderer.render(layers=False)
         frames = renderer.time_frames(TIMED_FRAMES)
     log.info(
         "focus iso %g, %s shading; first frame %.3f s (with the shader build), median of %d "
@@ -152,6 +184,12 @@ def run(args: argparse.Namespace) -> int:
     for warning in result.warnings:
         print(f"fcvr render: warning: {warning}", file=sys.stderr)
     _write(args.output, result.save)
+    if adaptive is not None and args.diagnostics is not None:
+        from ..render.adaptive_check import diagnostic_images
+        from ..render.layers import write_png
+
+        for name, image in diagnostic_images(adaptive).items():
+            _write(args.diagnostics / f"{name}.png", lambda p, im=image: write_png(p, im))
     if args.report is not None:
         report = {
             "input": str(path),
@@ -172,6 +210,12 @@ def run(args: argparse.Namespace) -> int:
             "volume_bytes": result.stats["volume_bytes"],
             "warnings": volume.metadata.get("warnings", []) + result.warnings,
         }
+        if adaptive is not None:
+            report["adaptive"] = {
+                **adaptive.stats.to_dict(),
+                "rmse_vs_uniform": adaptive.rmse,
+                "important_pct": 100.0 * float(adaptive.importance.mean()),
+            }
         text = json.dumps(report, indent=1) + "\n"
         _write(args.report, lambda p: p.write_text(text, encoding="utf-8"))
     return 0

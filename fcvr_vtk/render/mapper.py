@@ -9,7 +9,10 @@ It observes the scene and applies each change the cheapest way:
 - focus on/off, shading model, gradient estimator, refinement method: new replacements (a shader
   rebuild);
 - context transfer-function points: new transfer functions (VTK rebuilds the shader);
-- sampling step / jitter: mapper settings (VTK rebuilds the shader).
+- sampling step / jitter: mapper settings (VTK rebuilds the shader);
+- time-critical and adaptive sampling: the per-ray step code is in the shader while a
+  time-critical keeper is attached (:attr:`step_control`) or adaptive sampling is on; the
+  frame's step (:attr:`step_scale`) and the adaptive parameters are uniforms.
 
 If the assembled shader fails to compile, the volume falls back to VTK's plain composite
 rendering and says so in :attr:`warnings`; the caller re-renders (see :meth:`check_compile`).
@@ -95,6 +98,10 @@ class FocusContextVolume:
         self._compile_failed = False
         self._renders = 0
         self._shader_updates = 0
+        self._step_control = False
+        self._step_scale = 1.0
+        self.adaptive_view = 0
+        self.importance_unit = 0
         self.mapper.AddObserver("ErrorEvent", self._on_error)
         self.mapper.AddObserver(vtkCommand.VolumeMapperRenderStartEvent, self._on_render_start)
         self.mapper.AddObserver(vtkCommand.UpdateShaderEvent, self._on_shader_update)
@@ -131,6 +138,8 @@ class FocusContextVolume:
             shading=scene.focus.shading,
             gradient=scene.focus.gradient,
             refinement=scene.focus.refinement,
+            step_control=(self._step_control or scene.adaptive.enabled) and not self.fallback,
+            adaptive=scene.adaptive.enabled and not self.fallback,
         )
         if features != self._features:
             sa.install(self.actor.GetShaderProperty(), sa.replacements(features))
@@ -170,7 +179,53 @@ class FocusContextVolume:
         bias = 0.0 if exact else self._depth_bias_mm
         slope = 0.0 if exact else self.scene.lines.width
         values = sa.uniforms(focus, self.scene.context, iso, bias, slope, self._layer_mode)
-        sa.set_uniforms(self.actor.GetShaderProperty().GetFragmentCustomUniforms(), values)
+        assert self._features is not None
+        values.update(
+            sa.sampling_uniforms(
+                self._features,
+                self._step_scale,
+                self.scene.adaptive,
+                self.adaptive_view,
+                self.importance_unit,
+            )
+        )
+        custom = self.actor.GetShaderProperty().GetFragmentCustomUniforms()
+        for name in sa.SAMPLING_UNIFORMS:
+            if name not in values:
+                custom.RemoveUniform(name)
+        sa.set_uniforms(custom, values)
+
+    # -- per-ray step (time-critical and adaptive sampling) -----------------------------------
+    @property
+    def step_control(self) -> bool:
+        """The per-ray step code is in the shader even without adaptive sampling (set by a
+        time-critical keeper; a feature switch: changing it rebuilds the shader)."""
+        return self._step_control
+
+    @step_control.setter
+    def step_control(self, on: bool) -> None:
+        self._step_control = bool(on)
+        self.sync()
+
+    @property
+    def step_scale(self) -> float:
+        """This frame's ray step as a multiple of ``sampling.step`` (1 at full quality); a
+        uniform. Has no effect without :attr:`step_control` or adaptive sampling."""
+        return self._step_scale
+
+    @step_scale.setter
+    def step_scale(self, scale: float) -> None:
+        if not (scale > 0 and math.isfinite(scale)):
+            raise ValueError(f"step_scale must be a positive number, got {scale}")
+        self._step_scale = float(scale)
+        self._set_uniforms()
+
+    def set_adaptive_state(self, view: int, importance_unit: int) -> None:
+        """The adaptive diagnostics mode (1: per-ray sampling class) and the importance map's
+        texture unit, both uniforms."""
+        self.adaptive_view = int(view)
+        self.importance_unit = int(importance_unit)
+        self._set_uniforms()
 
     # -- layers -----------------------------------------------------------------------------
     @property

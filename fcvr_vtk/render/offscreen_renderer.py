@@ -16,7 +16,9 @@ benchmark, "layer cost"), so layers are rendered only when asked for (``render(l
 
 from __future__ import annotations
 
+import contextlib
 import time
+from collections.abc import Iterator
 
 import numpy as np
 
@@ -24,9 +26,12 @@ from .. import offscreen
 from ..scene import Scene
 from ..volume import Volume
 from . import shader_assembly as sa
+from ..sampling import classify_rays
+from .adaptive import AdaptiveSampling
 from .layers import RenderResult, read_rgba, read_window_depth, unproject
 from .line_overlay import LineOverlay
 from .mapper import FocusContextVolume, SceneHolder
+from .time_critical import TimeCriticalKeeper
 from .upload import texture_bytes
 from .view import apply_camera
 
@@ -70,6 +75,8 @@ class OffscreenRenderer(SceneHolder):
         self.overlay.attach(self.window, self.renderer)
         self.first_frame_s: float | None = None
         self.view = apply_camera(self.renderer, volume, self.scene.camera)
+        self.adaptive = AdaptiveSampling(self.focus_context, self.window, self.renderer)
+        self.keeper: TimeCriticalKeeper | None = None
 
     @property
     def warnings(self) -> list[str]:
@@ -82,6 +89,8 @@ class OffscreenRenderer(SceneHolder):
     # -- rendering --------------------------------------------------------------------------
     def _draw(self) -> float:
         """One window render (with the compile-failure fallback); returns its seconds."""
+        if self.scene.time_critical.still and self.keeper is None:
+            self.keeper = TimeCriticalKeeper(self.focus_context, self.window)
         self.overlay.apply_style(self.scene.lines)
         self.view = apply_camera(self.renderer, self.volume, self.scene.camera)
         t0 = time.perf_counter()
@@ -92,6 +101,34 @@ class OffscreenRenderer(SceneHolder):
         if self.first_frame_s is None:
             self.first_frame_s = seconds
         return seconds
+
+    @contextlib.contextmanager
+    def _same_frame(self) -> Iterator[None]:
+        """Extra passes of the last frame: the importance map and the frame timing stay."""
+        self.adaptive.frozen = True
+        if self.keeper is not None:
+            self.keeper.paused = True
+        try:
+            yield
+        finally:
+            self.adaptive.frozen = False
+            if self.keeper is not None:
+                self.keeper.paused = False
+
+    def sampling_classes(self) -> np.ndarray:
+        """After a render with adaptive sampling: how each pixel's ray of that frame was
+        sampled (``fcvr_vtk.sampling.statistics`` classes: high / corrected / low / no ray),
+        from a diagnostics pass with the same importance map."""
+        fcv = self.focus_context
+        if not fcv.scene.adaptive.enabled or self.adaptive.uploaded is None:
+            raise ValueError("sampling classes need a render with adaptive sampling on")
+        with self._same_frame():
+            fcv.set_adaptive_state(1, fcv.importance_unit)
+            try:
+                self._draw()
+                return classify_rays(read_rgba(self.window))
+            finally:
+                fcv.set_adaptive_state(0, fcv.importance_unit)
 
     def time_frames(self, n: int = 3) -> list[float]:
         """Seconds of ``n`` final-image renders (after a warm-up render if none happened yet)."""
@@ -112,22 +149,23 @@ class OffscreenRenderer(SceneHolder):
             self.overlay.actor.SetVisibility(False)
             fcv.layer_mode = sa.LAYER_FOCUS_DIFFUSE
             try:
-                self._draw()
-                diffuse = read_rgba(self.window)
-                zwin = read_window_depth(self.window)
-                hit = (
-                    (diffuse[..., 3] > 0) & (zwin < 1.0)
-                    if fcv.focus_active
-                    else np.zeros(zwin.shape, bool)
-                )
-                points, depth = unproject(zwin, self.renderer, hit)
-                if not fcv.focus_active:
-                    diffuse[:] = 0
-                if had_lines:
-                    self.overlay.actor.SetVisibility(True)
-                    fcv.layer_mode = sa.LAYER_DEPTH_ONLY
+                with self._same_frame():
                     self._draw()
-                    lines = read_rgba(self.window)
+                    diffuse = read_rgba(self.window)
+                    zwin = read_window_depth(self.window)
+                    hit = (
+                        (diffuse[..., 3] > 0) & (zwin < 1.0)
+                        if fcv.focus_active
+                        else np.zeros(zwin.shape, bool)
+                    )
+                    points, depth = unproject(zwin, self.renderer, hit)
+                    if not fcv.focus_active:
+                        diffuse[:] = 0
+                    if had_lines:
+                        self.overlay.actor.SetVisibility(True)
+                        fcv.layer_mode = sa.LAYER_DEPTH_ONLY
+                        self._draw()
+                        lines = read_rgba(self.window)
             finally:
                 fcv.layer_mode = sa.LAYER_FINAL
                 self.overlay.actor.SetVisibility(had_lines)
@@ -152,6 +190,9 @@ class OffscreenRenderer(SceneHolder):
         )
 
     def close(self) -> None:
+        if self.keeper is not None:
+            self.keeper.close()
+        self.adaptive.close()
         self.focus_context.close()
         self.window.Finalize()
 

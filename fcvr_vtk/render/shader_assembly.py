@@ -30,6 +30,7 @@ __all__ = [
     "replacements",
     "install",
     "uniforms",
+    "sampling_uniforms",
     "set_uniforms",
 ]
 
@@ -40,7 +41,10 @@ class ShaderFeatures:
 
     ``context`` False means VTK's own shader, untouched (the compile-failure fallback); with it
     True the context opacity scale and desaturation are uniforms. ``focus`` adds the isosurface,
-    its hit refined by ``refinement`` (``refine_<method>_dec.glsl``).
+    its hit refined by ``refinement`` (``refine_<method>_dec.glsl``). ``step_control`` adds the
+    per-ray step (``fc_stepScale``, for time-critical sampling) with the context opacity
+    corrected for it; ``adaptive`` (which needs ``step_control``) adds image-space adaptive
+    sampling with its correction and diagnostics.
     """
 
     context: bool = True
@@ -48,6 +52,8 @@ class ShaderFeatures:
     shading: str = "phong"
     gradient: str = "central"
     refinement: str = "secant"
+    step_control: bool = False
+    adaptive: bool = False
 
 
 @dataclasses.dataclass(frozen=True)
@@ -93,8 +99,23 @@ def replacements(features: ShaderFeatures) -> list[Replacement]:
     """The replacements for ``features``; none at all for VTK's plain shader (the fallback)."""
     if not features.context:
         return []
+    if features.adaptive and not features.step_control:
+        raise ValueError("adaptive sampling needs step_control")
     declarations = ["context_dec.glsl"]
-    reps = [_post("context_opacity"), _post("context_color")]
+    opacity = _post("context_opacity")
+    if features.step_control:
+        declarations.append("step_dec.glsl")
+        opacity = dataclasses.replace(opacity, code=read_snippet("context_opacity_step.glsl").strip())
+    reps = [opacity, _post("context_color")]
+    # snippets sharing a tag go into one replacement (VTK keeps one per tag), in this order
+    init, impl, exit_ = [], [], []
+    if features.step_control:
+        init.append("step_init.glsl")
+    if features.adaptive:
+        declarations.append("adaptive_dec.glsl")
+        init.append("adaptive_init.glsl")
+        impl.append("adaptive_correct_impl.glsl")
+        reps.append(_post("adaptive_sampler"))
     if features.focus:
         declarations += [
             "focus_dec.glsl",
@@ -103,13 +124,24 @@ def replacements(features: ShaderFeatures) -> list[Replacement]:
             f"shade_{features.shading}_dec.glsl",
             "focus_hit_dec.glsl",
         ]
+        init.append("focus_init.glsl")
+        impl.append("focus_impl.glsl")
+        if features.adaptive:
+            exit_.append("adaptive_focus_exit.glsl")
+        exit_.append("focus_exit.glsl")
         reps += [
-            Replacement("Shading::Init", read_snippet("focus_init.glsl"), "after"),
-            Replacement("Shading::Impl", read_snippet("focus_impl.glsl"), "before"),
-            Replacement("Shading::Exit", read_snippet("focus_exit.glsl"), "after"),
             Replacement("DepthPass::Exit", read_snippet("focus_depth_exit.glsl"), "after"),
             _post("shared_fetch"),
         ]
+    if features.adaptive:
+        exit_.append("adaptive_view_exit.glsl")
+    for tag, names, position in (
+        ("Shading::Init", init, "after"),
+        ("Shading::Impl", impl, "before"),
+        ("Shading::Exit", exit_, "after"),
+    ):
+        if names:
+            reps.append(Replacement(tag, "".join(read_snippet(n) for n in names), position))
     code = "\n".join(read_snippet(name) for name in declarations)
     # helpers may call computeOpacity/computeColor: after VTK's computeRayDirection()
     return [Replacement("ComputeRayDirection::Dec", code, "after"), *reps]
@@ -162,6 +194,37 @@ def uniforms(
         "fc_contextOpacityScale": float(context.opacity_scale),
         "fc_desaturation": float(context.desaturation),
     }
+
+
+def sampling_uniforms(
+    features: ShaderFeatures, step_scale: float, adaptive, adaptive_view: int, importance_unit: int
+) -> dict[str, UniformValue]:
+    """The uniforms of the per-ray step and adaptive snippets that ``features`` include.
+
+    ``step_scale`` is the frame's step as a multiple of the scene's (time-critical sampling);
+    ``adaptive`` the scene's :class:`~fcvr_vtk.scene.Adaptive` section; ``adaptive_view`` 1
+    writes the per-ray sampling class instead of the colour; ``importance_unit`` the texture
+    unit of the importance map.
+    """
+    values: dict[str, UniformValue] = {}
+    if features.step_control:
+        values["fc_stepScale"] = float(step_scale)
+    if features.adaptive:
+        values.update(
+            fc_lowRatio=float(adaptive.ratio),
+            fc_alphaThreshold=float(adaptive.threshold),
+            fc_correction=int(adaptive.correction == "loop"),
+            fc_adaptiveView=int(adaptive_view),
+            fc_importance=int(importance_unit),
+        )
+    return values
+
+
+#: every uniform :func:`sampling_uniforms` may set (removed when their feature is off)
+SAMPLING_UNIFORMS = (
+    "fc_stepScale", "fc_lowRatio", "fc_alphaThreshold", "fc_correction", "fc_adaptiveView",
+    "fc_importance",
+)
 
 
 def set_uniforms(custom_uniforms, values: dict[str, UniformValue]) -> None:

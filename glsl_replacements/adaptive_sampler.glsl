@@ -1,0 +1,1 @@
+uniform sampler2D fc_importance;

@@ -1,0 +1,63 @@
+"""The window holds its frame rate while the user drags: a fake slow frame on a fake clock."""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+
+pytestmark = pytest.mark.gui
+
+if not os.environ.get("DISPLAY"):
+    pytest.skip("needs an X display (make test runs under Xvfb)", allow_module_level=True)
+
+
+def test_a_drag_with_slow_frames_coarsens_then_a_still_frame_restores_quality(qtbot):
+    import numpy as np
+
+    from fcvr_app.window import MainWindow
+    from fcvr_vtk import Volume
+    from fcvr_vtk.initial_scene import initial_scene
+
+    g = np.mgrid[:40, :40, :40].astype(np.float32) - 19.5
+    values = (1000 - 60 * np.sqrt((g**2).sum(0))).astype(np.float32)
+    volume = Volume(values, spacing=(1.0, 1.0, 2.0), modality="CT")
+    w = MainWindow(volume, initial_scene(volume))
+    w.resize(400, 300)
+    qtbot.addWidget(w)
+    w.show()
+    qtbot.waitExposed(w)
+    w.target_fps.setValue(12.0)
+    assert w.scene.time_critical.target_fps == 12.0
+
+    fcv, keeper = w.handle.focus_context, w.speed.keeper
+    clock = [0.0]
+    keeper.loop.clock = lambda: clock[0]
+    keeper.finish = lambda: None
+    base = w.scene.sampling.step
+
+    frames = []
+
+    def slow_frame(*_) -> None:  # a frame costs 1 s x samples per voxel x pixel fraction
+        rate = 1.0 / (base * fcv.step_scale)
+        clock[0] += 1.0 * rate / fcv.mapper.GetImageSampleDistance() ** 2
+        frames.append((fcv.step_scale, fcv.mapper.GetImageSampleDistance()))
+
+    w.view.ren_win.AddObserver("EndEvent", slow_frame, 0.5)
+    style = w.view.iren.interactor.GetInteractorStyle()
+    camera = w.view.renderer.GetActiveCamera()
+    style.InvokeEvent("StartInteractionEvent")
+    seen = []
+    for _ in range(16):
+        camera.Azimuth(5)
+        style.InvokeEvent("InteractionEvent")
+        w.view.render()
+        seen.append((fcv.step_scale, fcv.mapper.GetImageSampleDistance()))
+    assert max(s for s, _ in seen) * base == pytest.approx(w.scene.time_critical.coarsest_step)
+    assert max(d for _, d in seen) > 1.0, "the resolution never dropped"
+    assert "Interactive:" in w.speed_readout.text() and "resolution" in w.speed_readout.text()
+    seconds, _ = keeper.last
+    assert abs(1.0 / seconds - 12.0) <= 1.2, "the target was not held"
+    style.InvokeEvent("EndInteractionEvent")
+    qtbot.waitUntil(lambda: w.speed_readout.text().startswith("Still"), timeout=5_000)
+    assert frames[-1] == (1.0, 1.0), "the last frame drawn is not a full-quality one"
