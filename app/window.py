@@ -8,7 +8,7 @@ from pyvistaqt import QtInteractor
 import fcvr_vtk
 from fcvr_vtk import presets
 from fcvr_vtk.initial_scene import in_hounsfield_units, initial_scene
-from fcvr_vtk.scene import Lines, Scene, TimeCritical
+from fcvr_vtk.scene import Adaptive, Lines, Scene, TimeCritical
 
 from .controls import ValueSlider, check, combo
 from .interaction_speed import InteractionSpeed
@@ -84,11 +84,19 @@ class MainWindow(QtWidgets.QMainWindow):
         self.target_fps.setSuffix(" fps")
         self.target_fps.setValue(scene.time_critical.target_fps)
         self.target_fps.valueChanged.connect(self._set_target_fps)
-        self.speed_readout = QtWidgets.QLabel(self.speed.still_text())
+        self.speed_readout = QtWidgets.QLabel(self.speed.still_text())  # updated every frame
         self.speed_readout.setWordWrap(True)
         self.speed.readout.connect(self.speed_readout.setText)
+        self.adaptive = check(
+            "Adaptive sampling (fewer samples where nothing was seen)",
+            scene.adaptive.enabled,
+            self._set_adaptive,
+        )
+        self.show_rate = check("Show the sampling rate", False, self._show_rate)
         form.addRow("Speed", self.hold_fps)
         form.addRow("Target", self.target_fps)
+        form.addRow("", self.adaptive)
+        form.addRow("", self.show_rate)
         form.addRow(self.speed_readout)
         self.status = QtWidgets.QLabel()
         self.status.setWordWrap(True)
@@ -122,12 +130,22 @@ class MainWindow(QtWidgets.QMainWindow):
     def _set_target_fps(self, fps: float) -> None:
         self.scene.time_critical.target_fps = fps
 
+    def _set_adaptive(self, on: bool) -> None:
+        self.scene.adaptive.enabled = on
+
+    def _show_rate(self, on: bool) -> None:
+        """The diagnostic view: red high rate, green corrected, blue low rate (a uniform)."""
+        fcv = self.handle.focus_context
+        fcv.set_adaptive_state(int(on), fcv.importance_unit)
+        self.view.render()
+
     def _set_preset(self, name: str) -> None:
         """Take the preset's look, fitted to the scan; the view, the line choices and the speed
         settings stay."""
         chosen = initial_scene(self.volume, name)
         chosen.lines = Lines.from_dict(self.scene.lines.to_dict())
         chosen.time_critical = TimeCritical.from_dict(self.scene.time_critical.to_dict())
+        chosen.adaptive = Adaptive.from_dict(self.scene.adaptive.to_dict())
         self.scene.update_from(chosen, keep_camera=True)
 
     # -- scene -> widgets ----------------------------------------------------------------
@@ -146,6 +164,7 @@ class MainWindow(QtWidgets.QMainWindow):
             (self.contours, lines.contours),
             (self.suggestive, lines.suggestive),
             (self.hold_fps, tc.interactive),
+            (self.adaptive, self.scene.adaptive.enabled),
         ):
             with QtCore.QSignalBlocker(box):
                 box.setChecked(on)

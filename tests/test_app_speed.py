@@ -12,7 +12,7 @@ if not os.environ.get("DISPLAY"):
     pytest.skip("needs an X display (make test runs under Xvfb)", allow_module_level=True)
 
 
-def test_a_drag_with_slow_frames_coarsens_then_a_still_frame_restores_quality(qtbot):
+def _window(qtbot):
     import numpy as np
 
     from fcvr_app.window import MainWindow
@@ -27,6 +27,28 @@ def test_a_drag_with_slow_frames_coarsens_then_a_still_frame_restores_quality(qt
     qtbot.addWidget(w)
     w.show()
     qtbot.waitExposed(w)
+    return w
+
+
+def test_adaptive_sampling_and_its_rate_view_in_the_window(qtbot):
+    w = _window(qtbot)
+    w.adaptive.setChecked(True)
+    assert w.scene.adaptive.enabled
+    w.view.render()
+    w.view.render()  # samples from the first frame's map
+    assert not w.handle.adaptive.uploaded.all(), "nothing was unimportant"
+    w.show_rate.setChecked(True)
+    shot = w.view.screenshot(return_img=True)
+    red = (shot[..., 0] > 200) & (shot[..., 1] < 60) & (shot[..., 2] < 60)
+    blue = (shot[..., 2] > 200) & (shot[..., 0] < 60) & (shot[..., 1] < 60)
+    assert red.mean() > 0.01 and blue.mean() > 0.01, "the rate view shows no high and low rays"
+    w.show_rate.setChecked(False)
+    w.adaptive.setChecked(False)
+    assert not w.scene.adaptive.enabled
+
+
+def test_a_drag_with_slow_frames_coarsens_then_a_still_frame_restores_quality(qtbot):
+    w = _window(qtbot)
     w.target_fps.setValue(12.0)
     assert w.scene.time_critical.target_fps == 12.0
 

@@ -97,9 +97,8 @@ def test_importance_resets_on_resize_scene_change_and_camera_jump() -> None:
 
 def test_statistics_count_significant_pixels() -> None:
     rgba = np.zeros((1, 5, 4), np.uint8)
-    rgba[0, :, 3] = 255
+    rgba[0, :, 3] = 10  # the rays' own alpha
     rgba[0, 0, 0] = rgba[0, 1, 1] = rgba[0, 2, 2] = rgba[0, 3, 2] = 255
-    rgba[0, 4, 3] = 0
     classes = classify_rays(rgba)
     assert classes.tolist() == [[HIGH, CORRECTED, LOW, LOW, NO_RAY]]
     ref = np.array([[0.9, 0.5, 0.2, 0.01, 0.6]])

@@ -14,6 +14,7 @@ SUITES: dict[str, str] = {
     "load": "load_suite",
     "render": "render_suite",
     "lines": "lines_suite",
+    "speed": "speed_suite",
 }
 
 __all__ = ["SUITES", "Plot", "Series", "SuiteResult", "Table"]

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from ..scene import Scene
 from ..volume import Volume
+from .adaptive import AdaptiveSampling
 from .lights import still_headlights
 from .line_overlay import LineOverlay
 from .mapper import FocusContextVolume, SceneHolder
@@ -42,6 +43,8 @@ class FocusContextHandle(SceneHolder):
         self.overlay.apply_style(scene.lines)
         self.overlay.attach(plotter.render_window, renderer)
         self._apply_camera()
+        #: the importance map of ``scene.adaptive`` (inactive while adaptive sampling is off)
+        self.adaptive = AdaptiveSampling(self.focus_context, plotter.render_window, renderer)
         self._removed = False
         plotter.add_on_render_callback(self._after_render)
         # lights added later (e.g. a new light kit) are tamed before each render
@@ -95,6 +98,7 @@ class FocusContextHandle(SceneHolder):
         self._removed = True
         self.plotter.renderer.RemoveObserver(self._light_tag)
         self.plotter.renderer.RemoveVolume(self.focus_context.actor)
+        self.adaptive.close()
         self.overlay.detach()
         self.focus_context.close()
         self.plotter.render()

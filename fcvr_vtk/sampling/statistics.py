@@ -21,14 +21,13 @@ NO_RAY, HIGH, CORRECTED, LOW = 0, 1, 2, 3
 
 
 def classify_rays(rgba: np.ndarray) -> np.ndarray:
-    """The sampling class per pixel from the diagnostics pass's image (uint8 (H, W, 4)):
-    red high rate, green corrected, blue low rate, transparent no ray."""
-    rgba = np.asarray(rgba)
-    out = np.full(rgba.shape[:2], NO_RAY, np.uint8)
-    lit = rgba[..., 3] > 127
-    out[lit & (rgba[..., 0] > 127)] = HIGH
-    out[lit & (rgba[..., 1] > 127)] = CORRECTED
-    out[lit & (rgba[..., 2] > 127)] = LOW
+    """The sampling class per pixel from the diagnostics pass's image (uint8 (H, W, 3|4)):
+    red high rate, green corrected, blue low rate, black no ray (the alpha is the ray's own)."""
+    rgb = np.asarray(rgba)[..., :3]
+    out = np.full(rgb.shape[:2], NO_RAY, np.uint8)
+    out[rgb[..., 0] > 127] = HIGH
+    out[rgb[..., 1] > 127] = CORRECTED
+    out[rgb[..., 2] > 127] = LOW
     return out
 
 
