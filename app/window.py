@@ -79,7 +79,7 @@ class MainWindow(QtWidgets.QMainWindow):
             self._set_hold_fps,
         )
         self.target_fps = QtWidgets.QDoubleSpinBox()
-        self.target_fps.setRange(0.5, 120.0)
+        self.target_fps.setRange(0.1, 120.0)
         self.target_fps.setDecimals(1)
         self.target_fps.setSuffix(" fps")
         self.target_fps.setValue(scene.time_critical.target_fps)

@@ -437,7 +437,7 @@ class TimeCritical(_Section):
         Hold the target for every frame, still ones included (off by default: a still frame
         is rendered at ``sampling.step``).
     target_fps : float
-        Frames per second to hold (0.5–120, default 10).
+        Frames per second to hold (0.1–120, default 10).
     coarsest_step : float
         The coarsest ray step in voxels the controller may use (the minimum rate); its finest
         is ``sampling.step``.
@@ -453,7 +453,7 @@ class TimeCritical(_Section):
 
     interactive: bool = dataclasses.field(default=True, metadata=_check(_flag))
     still: bool = dataclasses.field(default=False, metadata=_check(_flag))
-    target_fps: float = dataclasses.field(default=10.0, metadata=_check(_number(0.5, 120.0)))
+    target_fps: float = dataclasses.field(default=10.0, metadata=_check(_number(0.1, 120.0)))
     coarsest_step: float = dataclasses.field(default=6.0, metadata=_check(_number(0.05, 16.0)))
     min_resolution: float = dataclasses.field(
         default=0.25, metadata=_check(_number(0.1, 1.0))

@@ -134,7 +134,7 @@ def test_scene_sections_validate_and_round_trip() -> None:
         ("adaptive", "ratio", 1.5, "adaptive.ratio must be >= 2"),
         ("adaptive", "threshold", 0.0, "adaptive.threshold must be > 0"),
         ("adaptive", "correction", "after", "adaptive.correction must be one of"),
-        ("time_critical", "target_fps", 0.0, "time_critical.target_fps must be >= 0.5"),
+        ("time_critical", "target_fps", 0.0, "time_critical.target_fps must be >= 0.1"),
         ("time_critical", "min_resolution", 0.0, "time_critical.min_resolution must be >= 0.1"),
     ):
         with pytest.raises(SceneError, match=message):
