@@ -22,6 +22,7 @@ isosurface) uses it. ``array``, ``origin`` and ``direction`` stay as given: they
 from __future__ import annotations
 
 import dataclasses
+import threading
 from collections.abc import Sequence
 from typing import Any
 
@@ -119,6 +120,7 @@ class Volume:
         self._range: tuple[float, float] | None = None
         self._nonfinite: int | None = None
         self._right_handed: Volume | None = None
+        self._right_handed_lock = threading.Lock()  # the window meshes on a worker thread
 
     @classmethod
     def from_array(
@@ -220,21 +222,22 @@ class Volume:
         axis = self.mirror_axis
         if axis is None:
             return self
-        if self._right_handed is None:
-            flip = np.ones(3)
-            flip[axis] = -1.0
-            last = np.zeros(3)
-            last[axis] = self.dimensions[axis] - 1
-            twin = Volume(
-                np.ascontiguousarray(np.flip(self.array, axis=2 - axis)),  # array axes: k, j, i
-                spacing=self.spacing,
-                origin=self.index_to_world(last),
-                direction=self.direction * flip,
-                modality=self.modality,
-                metadata=self.metadata,
-            )
-            twin._range, twin._nonfinite = self._range, self._nonfinite
-            self._right_handed = twin
+        with self._right_handed_lock:  # one copy, also when two threads ask at once
+            if self._right_handed is None:
+                flip = np.ones(3)
+                flip[axis] = -1.0
+                last = np.zeros(3)
+                last[axis] = self.dimensions[axis] - 1
+                twin = Volume(
+                    np.ascontiguousarray(np.flip(self.array, axis=2 - axis)),  # axes: k, j, i
+                    spacing=self.spacing,
+                    origin=self.index_to_world(last),
+                    direction=self.direction * flip,
+                    modality=self.modality,
+                    metadata=self.metadata,
+                )
+                twin._range, twin._nonfinite = self._range, self._nonfinite
+                self._right_handed = twin
         return self._right_handed
 
     # -- values -----------------------------------------------------------------------------

@@ -128,3 +128,34 @@ def test_window_draws_the_mirrored_sphere(qtbot) -> None:
         w.close()
     assert coverage["identity"] > 0.05
     assert abs(coverage["mirrored"] - coverage["identity"]) <= 0.01 * coverage["identity"]
+
+
+def _world_samples(image) -> np.ndarray:
+    """(x, y, z, value) of every point of a ``vtkImageData``, sorted."""
+    from vtkmodules.util import numpy_support
+
+    n = image.GetNumberOfPoints()
+    points = np.array([image.GetPoint(p) for p in range(n)])  # VTK's own index -> world mapping
+    values = numpy_support.vtk_to_numpy(image.GetPointData().GetScalars()).astype(float)
+    samples = np.c_[np.round(points, 6), values]
+    return samples[np.lexsort(samples.T[::-1])]
+
+
+def test_the_gpu_copy_of_a_mirrored_grid_holds_its_voxels_where_they_are() -> None:
+    """Fitted to a small 3-D texture limit too: every k-th sample, then the right-handed twin."""
+    from fcvr_vtk.render.upload import upload_image, upload_volume
+
+    array = np.arange(20 * 9 * 4, dtype=np.int16).reshape(20, 9, 4)
+    for direction in MIRRORS.values():
+        volume = Volume(array, spacing=(1, 2, 0.5), origin=(3, -4, 5), direction=direction)
+        for limit in (64, 8):
+            image, _ = upload_image(volume, limit=limit)
+            assert image.GetDirectionMatrix().Determinant() > 0
+            fitted, _ = upload_volume(volume, limit=limit)  # the samples it keeps, as stored
+            ijk = np.stack(np.meshgrid(*map(np.arange, fitted.dimensions), indexing="ij"), -1)
+            ijk = ijk.reshape(-1, 3)
+            expected = np.c_[
+                np.round(fitted.index_to_world(ijk), 6),
+                fitted.array[ijk[:, 2], ijk[:, 1], ijk[:, 0]],
+            ]
+            assert np.array_equal(_world_samples(image), expected[np.lexsort(expected.T[::-1])])
