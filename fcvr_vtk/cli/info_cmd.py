@@ -78,6 +78,11 @@ def _grid(g: dict[str, Any]) -> str:
     return f"{done}; shear {g['shear_deg']:g}°, slice spacing varies {100 * g['spacing_variation']:.3g} %"
 
 
+def _kind(kind: str) -> str:
+    """A derived object's kind in brackets before its description; nothing for an image."""
+    return "" if kind == "image" else f"[{kind}] "
+
+
 def _text(r: dict[str, Any]) -> str:
     lines = [
         f"path:        {r['path']}",
@@ -103,7 +108,7 @@ def _text(r: dict[str, Any]) -> str:
             mark = "*" if i == r["selected_series"] else " "
             lines.append(
                 f" {mark}{i:3d}  {s['modality'] or '-':6} {s['slices']:5d} slices  "
-                f"{'x'.join(map(str, s['dims'])):>14}  {s['description'] or '-'}  {s['uid']}"
+                f"{'x'.join(map(str, s['dims'])):>14}  {_kind(s['kind'])}{s['description'] or '-'}  {s['uid']}"
             )
         if r["unreadable"]:
             lines.append(f"unreadable files ({len(r['unreadable'])}):")

@@ -53,7 +53,8 @@ def load(
         :func:`scan_dicom` (which saves scanning the folder again).
     series : str or int, optional
         For a DICOM folder: a series UID or an index into :func:`scan_dicom`'s list. By default
-        the largest 3-D scalar series.
+        the largest 3-D scalar image series (CT, MR, PT, NM, US before other images, images
+        before derived objects such as SEG, RT dose, secondary captures and localizers).
     memory_budget : int or str, optional
         Most bytes the volume may take (``4G``, ``512M`` or a number), checked from the header
         before any voxel is read. Default: ``$FCVR_MEMORY_BUDGET``, else half the machine's RAM.

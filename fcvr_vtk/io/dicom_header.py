@@ -9,6 +9,7 @@ from typing import BinaryIO
 import SimpleITK as sitk
 
 from ..errors import VolumeLoadError
+from .dicom_objects import describe_without_pixels, object_kind
 from .image import itk_reason, quiet_itk, quiet_native_stderr
 
 __all__ = ["DicomHeader", "open_header", "read_header", "unreadable_reason", "tag_text", "tag_numbers"]
@@ -31,6 +32,7 @@ class DicomHeader:
     orientation: tuple[float, ...] | None  # ImageOrientationPatient (row and column cosines)
     position: tuple[float, float, float] | None  # ImagePositionPatient
     instance: int
+    kind: str  # "image", or the derived object it is (dicom_objects.object_kind)
 
 
 def tag_text(reader: sitk.ImageFileReader, key: str) -> str:
@@ -74,10 +76,13 @@ def unreadable_reason(path: Path, exc: BaseException) -> str:
             if head[128:132] != b"DICM":
                 return "not a DICOM file (no 'DICM' marker at byte 128)"
             has_pixels = _has_pixel_data(f)
+            if not has_pixels:
+                f.seek(0)
+                what = describe_without_pixels(f.read(1 << 16))
     except OSError as err:
         return f"cannot be opened: {err.strerror or err}"
     if not has_pixels:
-        return "DICOM file without an image (no Pixel Data): a report, plan, structure set or similar"
+        return f"DICOM file without an image (no Pixel Data): {what or 'a report, plan, structure set or similar'}"
     message = itk_reason(exc)
     if "Cannot read requested file" in message:
         return "truncated or corrupt DICOM file: GDCM cannot parse it"
@@ -116,4 +121,5 @@ def read_header(path: Path, reader: sitk.ImageFileReader | None = None) -> Dicom
         orientation=tag_numbers(tag_text(reader, "0020|0037")),
         position=position if position and len(position) == 3 else None,
         instance=int(instance[0]) if instance else 0,
+        kind=object_kind(tag_text(reader, "0008|0060"), tag_text(reader, "0008|0016"), tag_text(reader, "0008|0008")),
     )

@@ -22,6 +22,7 @@ import SimpleITK as sitk
 from ..errors import VolumeLoadError
 from .checks import check_shape
 from .dicom_header import DicomHeader, read_header
+from .dicom_objects import rank
 from .files import format_of
 from .image import ProgressCallback, quiet_itk, quiet_native_stderr
 
@@ -53,6 +54,7 @@ class SeriesInfo:
     components: int
     pixel_id: int
     photometric: str
+    kind: str = "image"  # or the derived object it is: "segmentation", "RT dose", "localizer", ...
 
     @property
     def slices(self) -> int:
@@ -77,6 +79,7 @@ class SeriesInfo:
             "dims": list(self.dims),
             "files": len(self.files),
             "colour": self.components > 1,
+            "kind": self.kind,
         }
 
 
@@ -103,7 +106,9 @@ class DicomScan(Sequence[SeriesInfo]):
         return iter(self.series)
 
     def select(self, series: str | int | None = None) -> SeriesInfo:
-        """The series named by UID or index; by default the largest 3-D scalar series.
+        """The series named by UID or index; by default the largest 3-D scalar *image* series:
+        CT, MR, PT, NM or US before other images (OT, ...), images before derived objects (SEG,
+        RT dose, secondary captures, localizers: :func:`.dicom_objects.rank`), then by voxels.
 
         A named scalar series of fewer than 2 slices is refused, naming the folder's 3-D series.
         """
@@ -122,7 +127,8 @@ class DicomScan(Sequence[SeriesInfo]):
             raise VolumeLoadError(self.folder, f"no series with UID {series!r}; series found: {known}")
         volumes = [s for s in self.series if s.is_volume]
         if volumes:
-            return max(volumes, key=lambda s: s.voxels)  # max() keeps the first of equals
+            # max() keeps the first of equals
+            return max(volumes, key=lambda s: (rank(s.kind, s.modality), s.voxels))
         raise self._nothing_to_load()
 
     def _not_2d(self, chosen: SeriesInfo) -> SeriesInfo:
@@ -173,6 +179,7 @@ def _series(first: DicomHeader, files: Sequence[Path], slices: int) -> SeriesInf
         components=first.components,
         pixel_id=first.pixel_id,
         photometric=first.photometric,
+        kind=first.kind,
     )
 
 
@@ -183,14 +190,15 @@ def series_of_file(path: Path) -> SeriesInfo:
 
 
 def _group_headers(headers: list[DicomHeader]) -> list[SeriesInfo]:
-    """Series from single-file headers: same UID, orientation and image size; sorted along the
+    """Series from single-file headers: same UID, orientation, image size and kind (a localizer
+    is not stacked with the images of its series); sorted along the
     slice normal. A multi-frame file is a series of its own. Slices = distinct positions, so a
     series with repeated positions (4-D: several volumes) is not counted as thicker than it is,
     and files without a position count as one slice (nothing says how to stack them)."""
     groups: dict[tuple, list[DicomHeader]] = {}
     for h in headers:
         orient = tuple(np.round(h.orientation, 3)) if h.orientation and len(h.orientation) == 6 else ()
-        key = (h.uid, orient, h.size[:2], h.components, h.path if h.size[2] > 1 else None)
+        key = (h.uid, orient, h.size[:2], h.components, h.kind, h.path if h.size[2] > 1 else None)
         groups.setdefault(key, []).append(h)
     out = []
     for members in groups.values():
