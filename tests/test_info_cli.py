@@ -159,12 +159,13 @@ def test_progress_bar_on_stderr_survives_the_readers_silenced_descriptor(monkeyp
 def test_codec_noise_while_decoding_is_not_printed(capfd, shared_data):
     """GDCM decodes a 12-bit JPEG after its 8-bit codec printed 'Unsupported JPEG data
     precision 12' several times; none of it reaches stderr, progress still runs."""
+    from fcvr_vtk.io.dicom_header import open_header
     from fcvr_vtk.io.dicom_read import _execute
     from fcvr_vtk.io.dicom_scan import series_of_file
 
     path = shared_data / "dicom-robustness/JPGExtended.dcm"
     calls = []
     capfd.readouterr()
-    image, _ = _execute(series_of_file(path), lambda *a: calls.append(a), path.parent)
+    image, _ = _execute(series_of_file(path), lambda *a: calls.append(a), path.parent, open_header(path))
     assert image.GetSize()[:2] == (256, 1024) and calls
     assert capfd.readouterr().err == ""

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import SimpleITK as sitk
+from dicom_fixtures import write_dicom
 
 from fcvr_vtk.cli import main
 from fcvr_vtk.io import LoadWarning, load
@@ -56,22 +57,17 @@ def write_series(
     row, col = rot[:, 0], rot[:, 1]
     rng = np.random.default_rng(seed)
     j, i = np.mgrid[0 : size[1], 0 : size[0]]
-    writer = sitk.ImageFileWriter()
-    writer.KeepOriginalImageUIDOn()
+    axes = np.column_stack([row, col, np.cross(row, col)])
     for k, p in enumerate(positions @ rot.T):
         world = p + i[..., None] * pixel[0] * row + j[..., None] * pixel[1] * col
         values = phantom(world) + noise * rng.standard_normal(i.shape)
-        image = sitk.GetImageFromArray(np.rint(values).astype(np.int16)[None])
-        image.SetSpacing((*pixel, 1.0))
-        image.SetOrigin(tuple(p))
-        image.SetDirection(tuple(np.column_stack([row, col, np.cross(row, col)]).ravel()))
         tags = {"0020|000e": "1.2.826.0.1.3680043.9.7.1", "0008|0060": "CT", "0020|0013": str(k + 1)}
         if tilt_tag is not None:
             tags["0018|1120"] = f"{tilt_tag:g}"
-        for tag, value in tags.items():
-            image.SetMetaData(tag, value)
-        writer.SetFileName(str(folder / f"slice{k:03d}.dcm"))
-        writer.Execute(image)
+        write_dicom(
+            folder / f"slice{k:03d}.dcm", np.rint(values).astype(np.int16)[None],
+            origin=p, spacing=(*pixel, 1.0), direction=axes, tags=tags,
+        )
     return folder
 
 

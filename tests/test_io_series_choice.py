@@ -7,10 +7,15 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-import SimpleITK as sitk
+import pytest
+from dicom_fixtures import write_dicom
 
 from fcvr_vtk.cli import main
 from fcvr_vtk.io import load, scan_dicom
+
+# GDCM writes the multi-frame objects here as secondary captures, without geometry: their
+# loads warn about it (tested in test_io_dicom_tags), which is beside the point here
+pytestmark = pytest.mark.filterwarnings("ignore::fcvr_vtk.io.LoadWarning")
 
 _TAGS = {"uid": "0020|000e", "modality": "0008|0060", "sop_class": "0008|0016",
          "image_type": "0008|0008", "instance": "0020|0013", "description": "0008|103e"}
@@ -18,15 +23,7 @@ _TAGS = {"uid": "0020|000e", "modality": "0008|0060", "sop_class": "0008|0016",
 
 def _write(path: Path, array: np.ndarray, origin=(0.0, 0.0, 0.0), **tags: str) -> Path:
     """One DICOM file (multi-frame for a 3-D array of several slices) with the given tags."""
-    image = sitk.GetImageFromArray(array)
-    image.SetOrigin(origin)
-    for name, value in tags.items():
-        image.SetMetaData(_TAGS[name], value)
-    writer = sitk.ImageFileWriter()
-    writer.KeepOriginalImageUIDOn()
-    writer.SetFileName(str(path))
-    writer.Execute(image)
-    return path
+    return write_dicom(path, array, origin=origin, tags={_TAGS[name]: value for name, value in tags.items()})
 
 
 def _series(folder: Path, n: int, size: int, **tags: str) -> None:

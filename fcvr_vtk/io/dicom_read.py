@@ -22,6 +22,8 @@ from .dicom_header import open_header, tag_numbers, tag_text, unreadable_reason
 from .dicom_scan import SeriesInfo
 from .image import ProgressCallback, array_of, attach_progress, bytes_per_voxel, itk_reason
 from .image import quiet_itk, quiet_native_stderr, volume_from_image
+from .dicom_tags import ORIENTATION, PIXEL_SPACING, POSITION, SPACING_BETWEEN_SLICES, TAGS
+from .dicom_tags import check_rescale, fallback_slice_spacing, image_axes, in_plane_spacing, slice_positions
 from .regular_grid import SliceGrid, place
 
 _IDENTITY_TAGS = {
@@ -62,8 +64,20 @@ def _value_metadata(reader: sitk.ImageFileReader, modality: str) -> dict[str, An
     return meta
 
 
-def _execute(series: SeriesInfo, progress: ProgressCallback | None, folder: Path):
-    """Read the voxels; return the image and the per-slice positions (None for one file)."""
+def _slice_text(reader: sitk.ImageSeriesReader, i: int, key: str) -> str | None:
+    """Slice ``i``'s tag ``key`` as text; None when absent (or not decodable)."""
+    if not reader.HasMetaDataKey(i, key):
+        return None
+    try:
+        return reader.GetMetaData(i, key)
+    except UnicodeDecodeError:
+        return None
+
+
+def _execute(series: SeriesInfo, progress: ProgressCallback | None, folder: Path, tags: sitk.ImageFileReader):
+    """Read the voxels; return the image and, per slice, the text of each tag in
+    :data:`.dicom_tags.TAGS` (None where a slice lacks it). ``tags`` is the header reader of a
+    single file (its tags are those of the one "slice")."""
     if len(series.files) == 1:
         reader: sitk.ProcessObject = sitk.ImageFileReader()
         reader.SetFileName(str(series.files[0]))
@@ -79,12 +93,8 @@ def _execute(series: SeriesInfo, progress: ProgressCallback | None, folder: Path
     except RuntimeError as exc:
         raise _culprit(series, exc, folder) from None
     if len(series.files) == 1:
-        return image, None
-    positions = []
-    for i in range(len(series.files)):
-        p = _values(reader.GetMetaData(i, "0020|0032")) if reader.HasMetaDataKey(i, "0020|0032") else []
-        positions.append(p if len(p) == 3 else [np.nan] * 3)
-    return image, np.asarray(positions, float)
+        return image, {key: [tag_text(tags, key) or None] for key in TAGS}
+    return image, {key: [_slice_text(reader, i, key) for i in range(len(series.files))] for key in TAGS}
 
 
 def _culprit(series: SeriesInfo, exc: RuntimeError, folder: Path) -> VolumeLoadError:
@@ -101,19 +111,29 @@ def _culprit(series: SeriesInfo, exc: RuntimeError, folder: Path) -> VolumeLoadE
 
 def _pixel_reason(path: Path, exc: RuntimeError) -> str:
     reason = unreadable_reason(path, exc)
+    if "Refusing to change spacing" in reason:  # a zero SpacingBetweenSlices or PixelSpacing
+        return f"invalid spacing in the header (ITK: {itk_reason(exc)})"
     if reason.startswith("GDCM cannot read it"):
         return f"its pixel data cannot be decoded: {itk_reason(exc)}"
     return reason
 
 
-def _stack(image: sitk.Image, positions: np.ndarray, where: Path, messages: list[str]):
+def _stack(image: sitk.Image, texts: dict, where: Path, messages: list[str]):
     """The slices in order along the normal (one volume of a 4-D series) and where each lies:
-    ``(array[k, j, i], SliceGrid)``, or None when some slice has no position."""
+    ``(array[k, j, i], SliceGrid)``; None when some slice has no valid position (the image then
+    keeps the file order, with the fallback slice spacing)."""
     d = np.asarray(image.GetDirection()).reshape(3, 3)
+    positions = slice_positions(texts[POSITION])
     if np.isnan(positions).any():
-        messages.append("some slices have no ImagePositionPatient: slice order and spacing are the scanner's file order")
+        spacing, source = fallback_slice_spacing(texts)
+        bad = int(np.isnan(positions[:, 0]).sum())
+        messages.append(
+            f"{TAGS[POSITION]} is missing or invalid on {bad} of {len(positions)} slices: the "
+            f"slices are stacked in file order, {spacing:g} mm apart ({source})"
+        )
+        image.SetSpacing((*image.GetSpacing()[:2], spacing))
         return None
-    depth = positions @ np.cross(d[:, 0], d[:, 1])
+    depth = positions @ d[:, 2]
     uniq, first, counts = np.unique(np.round(depth, 3), return_index=True, return_counts=True)
     if counts.max() > 1:
         messages.append(
@@ -129,6 +149,23 @@ def _stack(image: sitk.Image, positions: np.ndarray, where: Path, messages: list
     sx, sy = image.GetSpacing()[:2]
     grid = SliceGrid(positions[keep], np.column_stack([d[:, 0] * sx, d[:, 1] * sy]), image.GetSize()[:2])
     return array, grid
+
+
+def _geometry_from_tags(image: sitk.Image, texts: dict, modality: str, where: Path, messages: list[str]) -> None:
+    """Set the in-plane spacing and the direction from the checked tags (GDCM's defaults for
+    missing or broken ones are silent), check the rescale, and warn about a multi-frame file's
+    slice spacing that is GDCM's default."""
+    check_rescale(texts, modality, where, messages)
+    sx, sy = in_plane_spacing(texts[PIXEL_SPACING], messages)
+    axes = image_axes(texts[ORIENTATION], where, messages)
+    image.SetDirection(tuple(np.column_stack([axes, np.cross(axes[:, 0], axes[:, 1])]).ravel()))
+    sz = image.GetSpacing()[2]
+    image.SetSpacing((sx, sy, sz))
+    if len(texts[POSITION]) == 1 and sz == 1.0 and texts[SPACING_BETWEEN_SLICES][0] is None:
+        messages.append(
+            f"multi-frame file without {TAGS[SPACING_BETWEEN_SLICES]}: its frames are taken "
+            "1 mm apart (GDCM's default), which may be wrong"
+        )
 
 
 def _shear_source(tags: sitk.ImageFileReader) -> str:
@@ -156,7 +193,8 @@ def read_series(
     # the middle image's header: scanners set a window per image, and an edge slice outside the
     # anatomy carries a useless one (HFDL of the four-position MR: centre 4, width 8)
     tags = open_header(series.files[len(series.files) // 2])
-    image, positions = _execute(series, progress, folder)
+    image, texts = _execute(series, progress, folder, tags)
+    _geometry_from_tags(image, texts, series.modality, where, messages)
     size = image.GetSize()
     check_shape(where, size if len(size) == 3 else (*size, 1), image.GetNumberOfComponentsPerPixel(), series.photometric)
     metadata = {
@@ -166,7 +204,7 @@ def read_series(
         "files": len(series.files),
         **_value_metadata(tags, series.modality),
     }
-    stacked = _stack(image, positions, where, messages) if positions is not None else None
+    stacked = _stack(image, texts, where, messages) if len(series.files) > 1 else None
     if stacked is None:
         return volume_from_image(image, modality=series.modality, metadata=metadata, identity=_identity(tags))
     placed = place(
