@@ -1,9 +1,10 @@
 """The Scene: everything a focus + context rendering depends on, as plain observable data.
 
-A :class:`Scene` holds seven sections: ``focus`` (the isosurface), ``context`` (the volume around
+A :class:`Scene` holds eight sections: ``focus`` (the isosurface), ``context`` (the volume around
 it), ``sampling`` (the ray step), ``camera`` (:class:`fcvr_vtk.camera.Camera`), ``lines``
-(object-space line drawings), ``time_critical`` (holding a frame rate) and ``adaptive``
-(image-space adaptive sampling). Sections are dataclasses with no VTK or Qt object inside; every
+(object-space line drawings), ``time_critical`` (holding a frame rate), ``adaptive``
+(image-space adaptive sampling) and ``lighting`` (the light, focus shadows, context ambient
+occlusion). Sections are dataclasses with no VTK or Qt object inside; every
 assignment is validated at once and raises :class:`~fcvr_vtk.errors.SceneError` naming the field.
 
 Observing changes
@@ -27,7 +28,9 @@ point lists are stored as tuples.
 JSON
 ----
 ``scene.to_json()`` / ``Scene.from_json(text)`` round-trip the scene with a ``"version"`` key
-(:data:`SCENE_VERSION`); unknown keys and newer versions are refused with a clear message.
+(:data:`SCENE_VERSION`); unknown keys and newer versions are refused with a clear message. Older
+versions are migrated step by step (:data:`_MIGRATIONS`): version 1 kept the light in
+``focus.light_direction``, version 2 moved it to ``lighting.direction``.
 """
 
 from __future__ import annotations
@@ -47,6 +50,8 @@ __all__ = [
     "GRADIENT_ESTIMATORS",
     "REFINEMENT_METHODS",
     "LINE_MODES",
+    "LIGHT_TYPES",
+    "AO_NEIGHBOURHOODS",
     "Focus",
     "Context",
     "Sampling",
@@ -54,15 +59,20 @@ __all__ = [
     "Lines",
     "TimeCritical",
     "Adaptive",
+    "Lighting",
+    "light_direction",
+    "DEFAULT_LIGHT",
     "Scene",
 ]
 
-SCENE_VERSION = 1
+SCENE_VERSION = 2
 SHADING_MODELS = ("phong", "tone", "cel")
 GRADIENT_ESTIMATORS = ("central", "sobel")
 REFINEMENT_METHODS = ("secant", "bisection")
 LINE_MODES = ("full", "interactive", "auto")
 CORRECTION_MODES = ("loop", "off")
+LIGHT_TYPES = ("directional", "point")
+AO_NEIGHBOURHOODS = (6, 26)
 
 Color = tuple[float, float, float]
 Observer = Callable[[str], None]
@@ -91,6 +101,17 @@ def _integer(lo: int, hi: int):
             raise SceneError(f"{path} must be an integer, got {value!r}")
         if not lo <= value <= hi:
             raise SceneError(f"{path} must be between {lo} and {hi}, got {value}")
+        return int(value)
+
+    return check
+
+
+def _one_of_ints(*options: int):
+    def check(path: str, value: Any) -> int:
+        if isinstance(value, bool) or value not in options:
+            raise SceneError(
+                f"{path} must be one of {', '.join(map(str, options))}, got {value!r}"
+            )
         return int(value)
 
     return check
@@ -246,9 +267,8 @@ class Focus(_Section):
         Phong; tone after Gooch (thesis Eq 3.4: surfaces facing the light take ``warm``);
         cel with ``bands`` levels (Eq 3.9) and an outline where ``|N.V| < outline``.
     ambient, diffuse, specular, shininess : float
-        Phong coefficients (cel uses ambient and diffuse).
-    light_direction : (x, y, z)
-        Direction towards the light in eye coordinates (x right, y up, z towards the viewer).
+        Phong coefficients (cel uses ambient and diffuse). The light is the scene's
+        ``lighting`` section.
     warm, cool : (r, g, b)
         Tone shading colours.
     bands : int
@@ -286,9 +306,6 @@ class Focus(_Section):
     diffuse: float = dataclasses.field(default=0.75, metadata=_check(_number(0.0, 1.0)))
     specular: float = dataclasses.field(default=0.25, metadata=_check(_number(0.0, 1.0)))
     shininess: float = dataclasses.field(default=24.0, metadata=_check(_number(1.0, 256.0)))
-    light_direction: Color = dataclasses.field(
-        default=(-0.3, 0.4, 1.0), metadata=_check(_direction)
-    )
     warm: Color = dataclasses.field(default=(0.95, 0.75, 0.40), metadata=_check(_color))
     cool: Color = dataclasses.field(default=(0.25, 0.35, 0.70), metadata=_check(_color))
     bands: int = dataclasses.field(default=4, metadata=_check(_integer(1, 16)))
@@ -497,6 +514,93 @@ class Adaptive(_Section):
         default="loop", metadata=_check(_choice(*CORRECTION_MODES))
     )
     motion: bool = dataclasses.field(default=True, metadata=_check(_flag))
+def light_direction(left_of_vertical_deg: float, above_horizontal_deg: float) -> Color:
+    """The eye-space direction towards a light seen ``left_of_vertical_deg`` to the left of the
+    image's vertical and raised ``above_horizontal_deg`` above the line of sight (the horizontal
+    of a viewer looking straight ahead): tilt and slant as perception studies give them."""
+    tilt, slant = math.radians(left_of_vertical_deg), math.radians(above_horizontal_deg)
+    return (
+        -math.sin(slant) * math.sin(tilt),
+        math.sin(slant) * math.cos(tilt),
+        math.cos(slant),
+    )
+
+
+#: the thesis's light (§5.5.2): 16.7° left of vertical, 26.6° above horizontal, the position
+#: found best for perceiving shape [O'Shea, Banks, Agrawala 2008]
+DEFAULT_LIGHT = light_direction(16.7, 26.6)
+
+
+@dataclasses.dataclass(repr=False)
+class Lighting(_Section):
+    """The one light of the scene, ray-cast shadows on the focus, ambient occlusion in the context.
+
+    The focus shading, its shadows and the context's ambient occlusion all use this light.
+
+    Attributes
+    ----------
+    light : {"directional", "point"}
+        A directional light shines along ``direction`` from infinitely far; a point light sits
+        ``distance`` mm from the volume's centre in that direction (and moves with the camera).
+    direction : (x, y, z)
+        Towards the light in eye coordinates (x right, y up, z towards the viewer); the default
+        is :data:`DEFAULT_LIGHT`. See :func:`light_direction` for angles.
+    distance : float
+        Point light: mm from the centre of the volume's box (0 puts it at the centre).
+    shadows : bool
+        Cast one shadow ray from each focus hit towards the light (thesis §5.3). A feature
+        switch: off, the shader has no shadow code.
+    shadow_step : float
+        Shadow-ray step in voxels of the smallest spacing (0.05–16).
+    shadow_quality : float in [0, 1]
+        Adaptive sampling (§5.3.1): the shadow ray steps 8 times finer while the value it samples
+        is within this fraction of the data range of the isovalue; 0 never refines, 1 always.
+    shadow_jitter : bool
+        Start each shadow ray a random fraction of a step from the hit (§5.3.2), a fixed pattern
+        per pixel (no flicker from frame to frame).
+    shadow_jitter_animated : bool
+        Draw a new jitter pattern every frame (noise that averages out over frames).
+    shadow_transition : int
+        Smooth shadow transitions (§5.3.3): the shadow ray continues through occluders and counts
+        the times it enters the focus surface; the light falls by 1/N per entry, full shadow at N
+        (1–64; 1 gives hard shadows).
+    shadow_box_exit : bool
+        Early termination: stop the shadow ray at the nearer of the light and the exit of the
+        volume's box (default). False marches to a point light only (the plain shadow ray, for
+        comparisons; a directional light always stops at the box).
+    ao : bool
+        Ambient occlusion of the context samples (thesis §5.2). A feature switch.
+    ao_neighbours : {6, 26}
+        6: the face neighbours (the fetches of a central-difference gradient, thesis Listing B.7);
+        26: the full 3×3×3 neighbourhood, slower and smoother (the benchmark's reference).
+    ao_radius : float
+        Distance of the neighbours in voxels (1–8); 1 is the gradient's neighbourhood.
+    ao_darkening : float in [0, 1]
+        How much an occluded sample darkens: its colour times 1 − darkening × occlusion.
+    ao_opacity : float in [0, 1]
+        How far an occluded sample's opacity moves towards its most opaque neighbour's (so the
+        transparent side of a boundary shows as a dark rim); 0 keeps the opacity.
+    """
+
+    _section: ClassVar[str] = "lighting"
+
+    light: str = dataclasses.field(default="directional", metadata=_check(_choice(*LIGHT_TYPES)))
+    direction: Color = dataclasses.field(default=DEFAULT_LIGHT, metadata=_check(_direction))
+    distance: float = dataclasses.field(default=500.0, metadata=_check(_number(0.0, 1.0e6)))
+    shadows: bool = dataclasses.field(default=False, metadata=_check(_flag))
+    shadow_step: float = dataclasses.field(default=1.0, metadata=_check(_number(0.05, 16.0)))
+    shadow_quality: float = dataclasses.field(default=0.05, metadata=_check(_number(0.0, 1.0)))
+    shadow_jitter: bool = dataclasses.field(default=True, metadata=_check(_flag))
+    shadow_jitter_animated: bool = dataclasses.field(default=False, metadata=_check(_flag))
+    shadow_transition: int = dataclasses.field(default=1, metadata=_check(_integer(1, 64)))
+    shadow_box_exit: bool = dataclasses.field(default=True, metadata=_check(_flag))
+    ao: bool = dataclasses.field(default=False, metadata=_check(_flag))
+    ao_neighbours: int = dataclasses.field(
+        default=6, metadata=_check(_one_of_ints(*AO_NEIGHBOURHOODS))
+    )
+    ao_radius: float = dataclasses.field(default=1.0, metadata=_check(_number(1.0, 8.0)))
+    ao_darkening: float = dataclasses.field(default=0.6, metadata=_check(_number(0.0, 1.0)))
+    ao_opacity: float = dataclasses.field(default=0.3, metadata=_check(_number(0.0, 1.0)))
 
 
 _SECTIONS: dict[str, type[_Section]] = {
@@ -507,12 +611,28 @@ _SECTIONS: dict[str, type[_Section]] = {
     "lines": Lines,
     "time_critical": TimeCritical,
     "adaptive": Adaptive,
+    "lighting": Lighting,
 }
+
+
+def _light_to_lighting(data: dict[str, Any]) -> dict[str, Any]:
+    """Version 1 -> 2: ``focus.light_direction`` became ``lighting.direction``."""
+    focus = data.get("focus")
+    if isinstance(focus, dict) and "light_direction" in focus:
+        focus = dict(focus)
+        lighting = dict(data.get("lighting", {}))
+        lighting["direction"] = focus.pop("light_direction")
+        data = {**data, "focus": focus, "lighting": lighting}
+    return data
+
+
+#: version v -> the function that turns a version-v scene dict into a version v + 1 one
+_MIGRATIONS: dict[int, Callable[[dict[str, Any]], dict[str, Any]]] = {1: _light_to_lighting}
 
 
 class Scene:
     """A focus + context scene: ``focus``, ``context``, ``sampling``, ``camera``, ``lines``,
-    ``time_critical``, ``adaptive``.
+    ``time_critical``, ``adaptive``, ``lighting``.
 
     Sections may be given as section objects or as dicts of their fields.
 
@@ -532,6 +652,7 @@ class Scene:
     lines: Lines
     time_critical: TimeCritical
     adaptive: Adaptive
+    lighting: Lighting
 
     def __init__(
         self,
@@ -542,6 +663,7 @@ class Scene:
         lines: Lines | dict | None = None,
         time_critical: TimeCritical | dict | None = None,
         adaptive: Adaptive | dict | None = None,
+        lighting: Lighting | dict | None = None,
     ) -> None:
         object.__setattr__(self, "_observers", [])
         object.__setattr__(self, "_muted", False)
@@ -553,6 +675,7 @@ class Scene:
             "lines": lines,
             "time_critical": time_critical,
             "adaptive": adaptive,
+            "lighting": lighting,
         }
         for name, value in given.items():
             setattr(self, name, _SECTIONS[name]() if value is None else value)
@@ -612,6 +735,8 @@ class Scene:
                 f"scene version {version!r} is not supported "
                 f"(this fcvr-vtk reads up to {SCENE_VERSION})"
             )
+        for old in range(version, SCENE_VERSION):
+            data = _MIGRATIONS[old](data)
         unknown = sorted(set(data) - set(_SECTIONS) - {"version"})
         if unknown:
             raise SceneError(

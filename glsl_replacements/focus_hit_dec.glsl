@@ -16,5 +16,11 @@ vec3 fc_shadeHit(vec3 p, out vec3 diffuse)
   }
   fc_facing = dot(N, V);
   fc_pixelMM = 2.0 * (perspective ? -pEye.z / pEye.w : 1.0) * in_inverseWindowSize.y / in_projectionMatrix[1][1];
-  return clamp(fc_shade(N, V, normalize(fc_lightDir), diffuse), 0.0, 1.0);
+  // The shadow ray: none in the depth-only pass, none where the surface faces away from the
+  // light (in its own shadow: no light reaches it). The focus-only layer is shaded unshadowed.
+  float lightMM;
+  vec3 L = fc_toLight(pEye.xyz / pEye.w, lightMM);
+  fc_lit = fc_layerMode == 2 ? 1.0 : (dot(N, L) <= 0.0 ? 0.0 : fc_shadow(p, L, lightMM));
+  fc_lightFraction = fc_layerMode == 0 ? fc_lit : 1.0;
+  return clamp(fc_shade(N, V, L, diffuse), 0.0, 1.0);
 }

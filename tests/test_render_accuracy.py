@@ -9,6 +9,7 @@ import pytest
 from conftest import sphere_distance
 from fcvr_vtk.render import OffscreenRenderer
 from fcvr_vtk.render.probes import analytic_eye_normals, angle_deg, eye_normals, ray_depth_error
+from fcvr_vtk.scene import DEFAULT_LIGHT
 from render_fixtures import SIZE, sphere_scene
 
 pytestmark = pytest.mark.render
@@ -41,6 +42,7 @@ def test_depth_error_with_and_without_refinement(renderer, volume, method) -> No
     focus.bisection = 0
     without = ray_depth_error(renderer.render(), volume.center, RADIUS)
     renderer.scene.focus = saved
+    renderer.scene.lighting.direction = DEFAULT_LIGHT
     step = renderer.scene.sampling.step  # voxels (1 mm here)
     assert refined.size > 500
     assert np.median(refined) <= 0.05 * step
@@ -68,11 +70,12 @@ def test_tone_colour_matches_eq_3_4(renderer) -> None:
     saved = focus.to_dict()
     focus.shading, focus.warm, focus.cool = "tone", (1.0, 0.6, 0.0), (0.0, 0.2, 0.8)
     light = np.array([0.6, 0.0, 0.8])
-    focus.light_direction = tuple(light)
+    renderer.scene.lighting.direction = tuple(light)
     t = (1 + light[2]) / 2  # facing the light -> warm
     expected = 255 * (t * np.array(focus.warm) + (1 - t) * np.array(focus.cool))
     got = _centre(renderer.render(layers=False))
     renderer.scene.focus = saved
+    renderer.scene.lighting.direction = DEFAULT_LIGHT
     assert np.allclose(got, expected, atol=3.0)
 
 
@@ -82,9 +85,10 @@ def test_cel_colour_matches_eq_3_9_and_outlines_the_silhouette(renderer) -> None
     focus.shading, focus.bands, focus.outline = "cel", 4, 0.3
     focus.color, focus.ambient, focus.diffuse = (1.0, 0.8, 0.6), 0.2, 0.8
     light = np.array([0.0, 0.8, 0.6])  # N.L = 0.6 at the centre: floor(0.6 * 4) / 4 = 0.5
-    focus.light_direction = tuple(light)
+    renderer.scene.lighting.direction = tuple(light)
     result = renderer.render()
     renderer.scene.focus = saved
+    renderer.scene.lighting.direction = DEFAULT_LIGHT
     expected = 255 * np.array([1.0, 0.8, 0.6]) * (0.2 + 0.8 * 0.5)
     assert np.allclose(_centre(result), expected, atol=3.0)
     # the rim of the disc (the surface seen edge-on) is the black outline
@@ -97,11 +101,12 @@ def test_phong_colour_with_a_headlight(renderer) -> None:
     """L = V = N at the centre: ambient + diffuse, plus the full specular (clamped to 1)."""
     focus = renderer.scene.focus
     saved = focus.to_dict()
-    focus.light_direction = (0.0, 0.0, 1.0)
+    renderer.scene.lighting.direction = (0.0, 0.0, 1.0)
     focus.color, focus.ambient, focus.diffuse, focus.specular = (0.5, 0.4, 0.3), 0.1, 0.6, 0.2
     focus.shininess = 2.0  # broad: the 2x2 centre pixels sit about 1.5 degrees off the axis
     result = renderer.render()
     renderer.scene.focus = saved
+    renderer.scene.lighting.direction = DEFAULT_LIGHT
     diffuse = np.array([0.5, 0.4, 0.3]) * 0.7
     assert np.allclose(_centre(result), 255 * (diffuse + 0.2), atol=3.0)
     h, w = SIZE[1], SIZE[0]

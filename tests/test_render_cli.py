@@ -121,3 +121,47 @@ def test_verbose_logs_the_load_and_the_timings(tmp_path, small_mha, caplog) -> N
     assert main(["-v", "render", str(small_mha), "--size", "32", "32", "-o", out]) == 0
     assert "loaded " in caplog.text and "32x32x32 float32, MetaImage" in caplog.text
     assert "first frame" in caplog.text and "median of 3 frames" in caplog.text
+
+
+def test_render_with_shadows_and_ambient_occlusion(tmp_path) -> None:
+    out, report = tmp_path / "lit.png", tmp_path / "lit.json"
+    args = ["render", "--sample", "ct-abdomen", "--size", "64", "64", "--step", "2"]
+    code = main(
+        [
+            *args,
+            "--shadows",
+            "--ao",
+            "--light",
+            "point",
+            "--light-angles",
+            "30",
+            "40",
+            "--light-distance",
+            "300",
+            "--shadow-quality",
+            "0.1",
+            "--shadow-transition",
+            "4",
+            "--no-shadow-jitter",
+            "--ao-darkening",
+            "0.8",
+            "-o",
+            str(out),
+            "--report",
+            str(report),
+        ]
+    )
+    assert code == 0 and out.is_file()
+    lighting = json.loads(report.read_text())["scene"]["lighting"]
+    assert lighting["shadows"] and lighting["ao"] and lighting["light"] == "point"
+    assert lighting["shadow_quality"] == 0.1 and lighting["shadow_transition"] == 4
+    assert not lighting["shadow_jitter"] and lighting["ao_darkening"] == 0.8
+    assert lighting["distance"] == 300.0
+    assert np.isclose(np.degrees(np.arctan2(-lighting["direction"][0], lighting["direction"][1])), 30)
+
+
+def test_render_refuses_a_bad_lighting_value(tmp_path, capsys) -> None:
+    code = main(["render", "--sample", "ct-abdomen", "--shadow-transition", "0", "-o", str(tmp_path / "x.png")])
+    err = capsys.readouterr().err
+    assert code != 0 and "shadow_transition must be between 1 and 64" in err
+    assert "Traceback" not in err and not (tmp_path / "x.png").exists()

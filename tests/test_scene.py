@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from fcvr_vtk import presets
@@ -102,3 +103,28 @@ def test_presets_all_load() -> None:
 def test_repr_lists_values() -> None:
     text = repr(Scene.from_preset("ct-bone"))
     assert "focus:" in text and "iso:" in text and "220" in text and "camera:" in text
+
+
+def test_version_1_scenes_load_with_their_light_moved_to_the_lighting_section() -> None:
+    """Version 1 kept the light in focus.light_direction; version 2 has the lighting section."""
+    old = Scene().to_dict()
+    old["version"] = 1
+    del old["lighting"]
+    old["focus"]["light_direction"] = [0.2, 0.5, 1.0]
+    scene = Scene.from_json(json.dumps(old))
+    assert scene.lighting.direction == (0.2, 0.5, 1.0)
+    assert not scene.lighting.shadows and not scene.lighting.ao
+    assert scene.to_dict()["version"] == SCENE_VERSION == 2
+    old["focus"]["light_direction"] = [0.0, 0.0, 0.0]
+    with pytest.raises(SceneError, match=r"lighting.direction must be a non-zero direction"):
+        Scene.from_dict(old)
+    with pytest.raises(SceneError, match="unknown focus field\(s\) light_direction"):
+        Scene.from_dict({**Scene().to_dict(), "focus": {"light_direction": [0, 0, 1]}})
+
+
+def test_the_default_light_is_the_thesis_s() -> None:
+    """16.7 degrees left of vertical (in the image), 26.6 degrees above the line of sight."""
+    x, y, z = Scene().lighting.direction
+    assert np.isclose(np.degrees(np.arctan2(-x, y)), 16.7)
+    assert np.isclose(np.degrees(np.arcsin(np.hypot(x, y))), 26.6)
+    assert np.isclose(np.hypot(np.hypot(x, y), z), 1.0)

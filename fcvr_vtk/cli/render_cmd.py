@@ -13,6 +13,7 @@ from pathlib import Path
 from ..errors import FcvrError
 from ..initial_scene import initial_scene
 from ..scene import SHADING_MODELS, Scene
+from .lighting_args import add_lighting_arguments, apply_lighting
 from .output import write_output
 from .source import add_source_arguments, load_source, source_path
 
@@ -59,6 +60,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
         metavar="DIR",
         help="adaptive: write importance.png, rate.png and classification.png into DIR",
     )
+    add_lighting_arguments(p)
     p.add_argument("--scene", type=Path, metavar="FILE", help="a scene JSON file to start from")
     p.add_argument("-o", "--output", type=Path, required=True, metavar="OUT.png")
     p.add_argument("--report", type=Path, metavar="OUT.json", help="write parameters and timings")
@@ -97,6 +99,7 @@ def _scene(args: argparse.Namespace, volume) -> Scene:
         scene.adaptive.ratio = args.ratio
     if args.dilation is not None:
         scene.adaptive.dilation = args.dilation
+    apply_lighting(args, scene)
     if args.lines:
         kinds = {k.strip() for k in args.lines.split(",") if k.strip()}
         unknown = kinds - {"contours", "suggestive"}

@@ -17,7 +17,14 @@ import numpy as np
 
 from ..camera import ViewGeometry
 
-__all__ = ["RenderResult", "read_rgba", "read_window_depth", "unproject", "write_png"]
+__all__ = [
+    "RenderResult",
+    "read_rgba",
+    "read_window_depth",
+    "unproject",
+    "split_light_fraction",
+    "write_png",
+]
 
 
 def read_rgba(window) -> np.ndarray:
@@ -74,6 +81,15 @@ def unproject(
     return points, depth
 
 
+def split_light_fraction(diffuse: np.ndarray, hit: np.ndarray) -> np.ndarray:
+    """The light fraction the focus-only pass wrote into its alpha (``(1 + 254 x fraction) /
+    255``, see ``focus_exit.glsl``) as float32 (H, W), NaN off ``hit``; sets that alpha to 255."""
+    light = np.full(hit.shape, np.nan, np.float32)
+    light[hit] = (diffuse[hit, 3].astype(np.float32) - 1.0) / 254.0
+    diffuse[hit, 3] = 255
+    return light
+
+
 def write_png(path: str | Path, rgb: np.ndarray) -> None:
     """Write a uint8 (H, W, 3|4) image, top row first, as PNG.
 
@@ -113,6 +129,9 @@ class RenderResult:
         Depth of the focus surface in mm along the view direction, NaN where no focus.
     focus_points : float32 (H, W, 3) or None
         World (LPS, mm) positions of the focus surface, NaN where no focus.
+    focus_light : float32 (H, W) or None
+        The share of the light reaching the focus surface along its shadow ray: 1 lit, 0 fully
+        shadowed (steps of 1/254), NaN where no focus; 1 everywhere on the focus without shadows.
     lines_rgba : uint8 (H, W, 4) or None
         The line layer alone (depth-tested against the focus), when lines are set.
     stats : dict
@@ -129,6 +148,7 @@ class RenderResult:
     focus_diffuse: np.ndarray | None
     focus_depth: np.ndarray | None
     focus_points: np.ndarray | None
+    focus_light: np.ndarray | None
     lines_rgba: np.ndarray | None
     stats: dict[str, Any]
     warnings: list[str]

@@ -6,8 +6,9 @@ It observes the scene and applies each change the cheapest way:
 
 - focus colours, isovalue, opacity, Phong/tone/cel parameters, refinement steps and tolerance,
   context opacity scale and desaturation: uniforms only;
-- focus on/off, shading model, gradient estimator, refinement method: new replacements (a shader
-  rebuild);
+- the light, shadow and ambient-occlusion parameters: uniforms only;
+- focus on/off, shading model, gradient estimator, refinement method, shadows and ambient
+  occlusion on/off: new replacements (a shader rebuild);
 - context transfer-function points: new transfer functions (VTK rebuilds the shader);
 - sampling step / jitter: mapper settings (VTK rebuilds the shader);
 - time-critical and adaptive sampling: the per-ray step code is in the shader while a
@@ -140,6 +141,8 @@ class FocusContextVolume:
             refinement=scene.focus.refinement,
             step_control=(self._step_control or scene.adaptive.enabled) and not self.fallback,
             adaptive=scene.adaptive.enabled and not self.fallback,
+            shadows=scene.lighting.shadows and scene.focus.enabled and not self.fallback,
+            ao=scene.lighting.ao and not self.fallback,
         )
         if features != self._features:
             sa.install(self.actor.GetShaderProperty(), sa.replacements(features))
@@ -179,6 +182,7 @@ class FocusContextVolume:
         bias = 0.0 if exact else self._depth_bias_mm
         slope = 0.0 if exact else self.scene.lines.width
         values = sa.uniforms(focus, self.scene.context, iso, bias, slope, self._layer_mode)
+        values.update(sa.lighting_uniforms(self.scene.lighting, self._min_spacing, self._renders))
         assert self._features is not None
         values.update(
             sa.sampling_uniforms(
@@ -281,6 +285,8 @@ class FocusContextVolume:
 
     def _on_render_start(self, _obj, _event) -> None:
         self._renders += 1
+        if self.scene.lighting.shadow_jitter_animated:  # a new shadow-jitter pattern per frame
+            self._set_uniforms()
 
     def _on_shader_update(self, _obj, _event) -> None:
         self._shader_updates += 1

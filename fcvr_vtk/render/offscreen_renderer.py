@@ -4,8 +4,9 @@ Layers take two passes (three with lines), all with the one compiled shader (a u
 what a pass writes):
 
 1. the final image — context, focus, lines — read from the colour buffer;
-2. on request, the focus-only pass: no context samples, the hit written with its diffuse colour
-   and its exact depth (colour buffer -> ``focus_diffuse``, depth buffer -> ``focus_depth``);
+2. on request, the focus-only pass: no context samples, the hit written with its diffuse colour,
+   the share of the light its shadow ray lets through and its exact depth (colour buffer ->
+   ``focus_diffuse`` and, from its alpha, ``focus_light``; depth buffer -> ``focus_depth``);
 3. with lines set, a depth-only pass of the focus plus the line layer (-> ``lines_rgba``).
 
 A one-pass design would need a third render target that VTK's mapper does not offer in its
@@ -28,7 +29,7 @@ from ..volume import Volume
 from . import shader_assembly as sa
 from ..sampling import classify_rays
 from .adaptive import AdaptiveSampling
-from .layers import RenderResult, read_rgba, read_window_depth, unproject
+from .layers import RenderResult, read_rgba, read_window_depth, split_light_fraction, unproject
 from .line_overlay import LineOverlay
 from .mapper import FocusContextVolume, SceneHolder
 from .time_critical import TimeCriticalKeeper
@@ -141,7 +142,7 @@ class OffscreenRenderer(SceneHolder):
         fcv = self.focus_context
         frame_s = self._draw()
         rgba = read_rgba(self.window)
-        diffuse = depth = points = lines = None
+        diffuse = depth = points = light = lines = None
         layers_s = 0.0
         if layers:
             t0 = time.perf_counter()
@@ -159,6 +160,7 @@ class OffscreenRenderer(SceneHolder):
                         else np.zeros(zwin.shape, bool)
                     )
                     points, depth = unproject(zwin, self.renderer, hit)
+                    light = split_light_fraction(diffuse, hit)
                     if not fcv.focus_active:
                         diffuse[:] = 0
                     if had_lines:
@@ -183,6 +185,7 @@ class OffscreenRenderer(SceneHolder):
             focus_diffuse=diffuse,
             focus_depth=depth,
             focus_points=points,
+            focus_light=light,
             lines_rgba=lines,
             stats=stats,
             warnings=list(fcv.warnings),

@@ -40,18 +40,21 @@ def eye_normals(renderer: OffscreenRenderer) -> tuple[np.ndarray, RenderResult]:
     """The shaded normal (eye coordinates) at every focus pixel, read back through tone shading.
 
     With warm = white and cool = black, tone shading writes t = (1 + N.L) / 2 in the focus layer:
-    three renders with L along the eye axes give N. The focus section is restored afterwards.
+    three renders with L along the eye axes give N. The focus and lighting sections are restored
+    afterwards.
     """
     focus = renderer.scene.focus
     saved = focus.to_dict()
+    saved_lighting = renderer.scene.lighting.to_dict()
     focus.shading, focus.warm, focus.cool = "tone", (1.0, 1.0, 1.0), (0.0, 0.0, 0.0)
     comps = []
     result = None
     for axis in np.eye(3):
-        focus.light_direction = tuple(axis)
+        renderer.scene.lighting.direction = tuple(axis)
         result = renderer.render()
         comps.append(2.0 * result.focus_diffuse[..., 0].astype(float) / 255.0 - 1.0)
     renderer.scene.focus = saved
+    renderer.scene.lighting = saved_lighting
     n = np.stack(comps, axis=-1)
     n[~result.focus_mask] = np.nan
     return n, result

@@ -31,6 +31,7 @@ __all__ = [
     "install",
     "uniforms",
     "sampling_uniforms",
+    "lighting_uniforms",
     "set_uniforms",
 ]
 
@@ -45,6 +46,9 @@ class ShaderFeatures:
     per-ray step (``fc_stepScale``, for time-critical sampling) with the context opacity
     corrected for it; ``adaptive`` (which needs ``step_control``) adds image-space adaptive
     sampling with its correction and diagnostics.
+    its hit refined by ``refinement`` (``refine_<method>_dec.glsl``); ``shadows`` its shadow ray
+    (``shadow_ray_dec.glsl``, else ``shadow_none_dec.glsl``). ``ao`` adds the context's
+    ambient occlusion (``context_ao_dec.glsl``).
     """
 
     context: bool = True
@@ -54,6 +58,8 @@ class ShaderFeatures:
     refinement: str = "secant"
     step_control: bool = False
     adaptive: bool = False
+    shadows: bool = False
+    ao: bool = False
 
 
 @dataclasses.dataclass(frozen=True)
@@ -89,7 +95,7 @@ def read_snippet(name: str) -> str:
 
 
 def _post(name: str) -> Replacement:
-    """The edit of VTK's generated line in ``<name>_vtk.glsl`` into ``<name>.glsl``."""
+    """The edit of VTK's generated text in ``<name>_vtk.glsl`` into ``<name>.glsl``."""
     return Replacement(
         read_snippet(f"{name}_vtk.glsl").strip(), read_snippet(f"{name}.glsl").strip(), "post"
     )
@@ -116,11 +122,16 @@ def replacements(features: ShaderFeatures) -> list[Replacement]:
         init.append("adaptive_init.glsl")
         impl.append("adaptive_correct_impl.glsl")
         reps.append(_post("adaptive_sampler"))
+    if features.ao:
+        declarations.append("context_ao_dec.glsl")
+        reps.append(_post("context_ao"))
     if features.focus:
         declarations += [
             "focus_dec.glsl",
             f"refine_{features.refinement}_dec.glsl",
             f"gradient_{features.gradient}_dec.glsl",
+            "light_dec.glsl",
+            "shadow_ray_dec.glsl" if features.shadows else "shadow_none_dec.glsl",
             f"shade_{features.shading}_dec.glsl",
             "focus_hit_dec.glsl",
         ]
@@ -182,7 +193,6 @@ def uniforms(
         "fc_diffuse": float(focus.diffuse),
         "fc_specular": float(focus.specular),
         "fc_shininess": float(focus.shininess),
-        "fc_lightDir": tuple(focus.light_direction),
         "fc_warm": tuple(focus.warm),
         "fc_cool": tuple(focus.cool),
         "fc_bands": int(focus.bands),
@@ -225,6 +235,30 @@ SAMPLING_UNIFORMS = (
     "fc_stepScale", "fc_lowRatio", "fc_alphaThreshold", "fc_correction", "fc_adaptiveView",
     "fc_importance",
 )
+
+
+def lighting_uniforms(
+    lighting, min_spacing_mm: float, frame: int
+) -> dict[str, UniformValue]:
+    """The uniforms of the scene's ``lighting`` section: the light, the shadow ray (steps in mm
+    from ``min_spacing_mm``; its jitter seeded by ``frame`` when animated) and the occlusion."""
+    return {
+        "fc_lightDir": tuple(lighting.direction),
+        "fc_lightPoint": int(lighting.light == "point"),
+        "fc_lightDistance": float(lighting.distance),
+        "fc_shadowStep": float(lighting.shadow_step * min_spacing_mm),
+        # the first shadow sample half a voxel off the surface, clear of the hit's own crossing
+        "fc_shadowStart": float(0.5 * min_spacing_mm),
+        "fc_shadowQuality": float(lighting.shadow_quality),
+        "fc_shadowJitter": int(lighting.shadow_jitter),
+        "fc_shadowSeed": int(frame % 65536) if lighting.shadow_jitter_animated else 0,
+        "fc_shadowRange": int(lighting.shadow_transition),
+        "fc_shadowBoxExit": int(lighting.shadow_box_exit),
+        "fc_aoNeighbours": int(lighting.ao_neighbours),
+        "fc_aoRadius": float(lighting.ao_radius),
+        "fc_aoDarkening": float(lighting.ao_darkening),
+        "fc_aoOpacity": float(lighting.ao_opacity),
+    }
 
 
 def set_uniforms(custom_uniforms, values: dict[str, UniformValue]) -> None:

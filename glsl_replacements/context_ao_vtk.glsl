@@ -1,0 +1,1 @@
+g_srcColor.rgb *= g_srcColor.a;
