@@ -11,7 +11,7 @@ from fcvr_vtk import offscreen
 from fcvr_vtk.render import OffscreenRenderer, add_focus_context, render_image
 from fcvr_vtk.render import shader_assembly
 from fcvr_vtk.render.reference import VTKReference
-from render_fixtures import SIZE, sphere_scene
+from render_fixtures import SIZE, fragment_source, sphere_scene
 
 pytestmark = pytest.mark.render
 
@@ -158,20 +158,7 @@ def test_plotter_handle_rerenders_after_a_scene_change(volume) -> None:
 
 def test_the_shader_fetches_each_sample_once(renderer) -> None:
     """The post replacement found VTK's sample fetch: the loop reads the shared fc_raw."""
-    import vtk
-
-    sources: list[str] = []
-
-    @vtk.calldata_type(vtk.VTK_OBJECT)
-    def grab(_obj, _event, program) -> None:
-        if program is not None:
-            sources.append(program.GetFragmentShader().GetSource())
-
-    tag = renderer.focus_context.mapper.AddObserver(vtk.vtkCommand.UpdateShaderEvent, grab)
-    renderer.render(layers=False)
-    renderer.render(layers=False)
-    renderer.focus_context.mapper.RemoveObserver(tag)
-    source = sources[-1]
+    source = fragment_source(renderer)
     assert "scalar = fc_raw;" in source
     assert "* fc_contextOpacityScale" in source and "fc_contextColor(computeColor(" in source
     assert source.count("texture3D(in_volume[0], g_dataPos)") == 1  # ours, before the test

@@ -157,11 +157,13 @@ def test_render_with_shadows_and_ambient_occlusion(tmp_path) -> None:
     assert lighting["shadow_quality"] == 0.1 and lighting["shadow_transition"] == 4
     assert not lighting["shadow_jitter"] and lighting["ao_darkening"] == 0.8
     assert lighting["distance"] == 300.0
-    assert np.isclose(np.degrees(np.arctan2(-lighting["direction"][0], lighting["direction"][1])), 30)
+    x, y, _ = lighting["direction"]
+    assert np.isclose(np.degrees(np.arctan2(-x, y)), 30)
 
 
 def test_render_refuses_a_bad_lighting_value(tmp_path, capsys) -> None:
-    code = main(["render", "--sample", "ct-abdomen", "--shadow-transition", "0", "-o", str(tmp_path / "x.png")])
+    out = tmp_path / "x.png"
+    code = main(["render", "--sample", "ct-abdomen", "--shadow-transition", "0", "-o", str(out)])
     err = capsys.readouterr().err
     assert code != 0 and "shadow_transition must be between 1 and 64" in err
-    assert "Traceback" not in err and not (tmp_path / "x.png").exists()
+    assert "Traceback" not in err and not out.exists()

@@ -11,7 +11,7 @@ from conftest import sphere_distance
 from fcvr_vtk import Volume
 from fcvr_vtk.render import OffscreenRenderer
 from fcvr_vtk.render.shadow_probes import grid_volume
-from render_fixtures import SIZE, sphere_scene
+from render_fixtures import SIZE, rotation, sphere_scene
 
 pytestmark = pytest.mark.render
 
@@ -84,18 +84,15 @@ def test_plateau_at_the_isovalue() -> None:
         assert_lit_and_finite(r.render())
 
 
-def _rotation(axis, degrees) -> np.ndarray:
-    axis = np.asarray(axis, float) / np.linalg.norm(axis)
-    t = np.radians(degrees)
-    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    return np.eye(3) + np.sin(t) * k + (1 - np.cos(t)) * k @ k
-
-
 @pytest.mark.parametrize(
     "grid",
     [
         {"spacing": (1.0, 1.0, 5.0), "dims": (48, 48, 10)},
-        {"direction": _rotation((1, 2, 0.5), 35.0), "spacing": (2.0, 1.0, 3.0), "dims": (24, 48, 16)},
+        {
+            "direction": rotation((1, 2, 0.5), 35.0),
+            "spacing": (2.0, 1.0, 3.0),
+            "dims": (24, 48, 16),
+        },
     ],
     ids=["1x1x5mm", "oblique"],
 )
@@ -111,7 +108,8 @@ def test_anisotropic_and_oblique_grids(grid) -> None:
     light = result.focus_light
     hit = result.focus_mask
     rows, cols = np.nonzero(hit)
-    upper_left = hit & (np.arange(SIZE[1])[:, None] < rows.mean()) & (np.arange(SIZE[0]) < cols.mean())
+    above = np.arange(SIZE[1])[:, None] < rows.mean()
+    upper_left = hit & above & (np.arange(SIZE[0]) < cols.mean())
     assert np.mean(light[upper_left] == 1.0) > 0.9
 
 

@@ -9,24 +9,21 @@ import pytest
 
 from fcvr_vtk.render import OffscreenRenderer
 from fcvr_vtk.render.shadow_probes import fins_layers, fins_scene, iou, sphere_over_slab
+from render_fixtures import fragment_source, rotation
 
 pytestmark = pytest.mark.render
 
 SIZE = (128, 128)
 
 
-def _oblique() -> np.ndarray:
-    """A rotation by 25 degrees about (1, 1, 0)."""
-    axis = np.array([1.0, 1.0, 0.0]) / np.sqrt(2.0)
-    t = np.radians(25.0)
-    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    return np.eye(3) + np.sin(t) * k + (1 - np.cos(t)) * k @ k
-
-
 GRIDS = {
     "axial": {},
     "mirrored": {"direction": np.diag([-1.0, 1.0, 1.0])},
-    "oblique-anisotropic": {"direction": _oblique(), "spacing": (0.8, 1.0, 1.6), "dims": (100, 64, 32)},
+    "oblique-anisotropic": {
+        "direction": rotation((1.0, 1.0, 0.0), 25.0),
+        "spacing": (0.8, 1.0, 1.6),
+        "dims": (100, 64, 32),
+    },
 }
 
 
@@ -48,7 +45,8 @@ def test_sphere_shadow_on_the_slab_matches_the_analytic_shadow(grid) -> None:
     assert result.warnings == []
     assert shadow_iou(scenario, result) >= 0.97
     lit = result.focus_light[result.focus_mask]
-    assert np.all((lit >= 0) & (lit <= 1)) and np.all(np.isnan(result.focus_light[~result.focus_mask]))
+    assert np.all((lit >= 0) & (lit <= 1))
+    assert np.all(np.isnan(result.focus_light[~result.focus_mask]))
     # the shadow darkens the image: the diffuse and specular light are gone there
     shadow = scenario.slab_points(result.focus_points) & (result.focus_light < 0.5)
     lit_slab = scenario.slab_points(result.focus_points) & (result.focus_light > 0.5)
@@ -142,23 +140,6 @@ def test_jitter_is_stable_unless_animated() -> None:
     assert not np.array_equal(moving[0], moving[1], equal_nan=True)
 
 
-def _fragment_source(renderer) -> str:
-    import vtk
-
-    sources: list[str] = []
-
-    @vtk.calldata_type(vtk.VTK_OBJECT)
-    def grab(_obj, _event, program) -> None:
-        if program is not None:
-            sources.append(program.GetFragmentShader().GetSource())
-
-    tag = renderer.focus_context.mapper.AddObserver(vtk.vtkCommand.UpdateShaderEvent, grab)
-    renderer.render(layers=False)
-    renderer.render(layers=False)
-    renderer.focus_context.mapper.RemoveObserver(tag)
-    return sources[-1]
-
-
 def test_shadows_and_ao_off_leave_no_code_in_the_shader() -> None:
     """Off, the shader has no shadow ray and no occlusion (they cost nothing), and the image is
     the one of a renderer that never had them on."""
@@ -168,14 +149,14 @@ def test_shadows_and_ao_off_leave_no_code_in_the_shader() -> None:
     scene.context.opacity_points = ((-40.0, 0.0), (-20.0, 0.02), (0.0, 0.02))
     with OffscreenRenderer(scenario.volume, scene.copy(), SIZE) as fresh:
         never = fresh.render(layers=False).rgba
-        off_source = _fragment_source(fresh)
+        off_source = fragment_source(fresh)
     assert "fc_pixelRandom" not in off_source and "fc_ambientOcclusion" not in off_source
     with OffscreenRenderer(scenario.volume, scene, SIZE) as r:
         scene.lighting.shadows = scene.lighting.ao = True
-        on_source = _fragment_source(r)
+        on_source = fragment_source(r)
         on = r.render(layers=False).rgba
         scene.lighting.shadows = scene.lighting.ao = False
-        assert _fragment_source(r) == off_source
+        assert fragment_source(r) == off_source
         again = r.render(layers=False).rgba
     assert "fc_pixelRandom" in on_source and "fc_ambientOcclusion(g_srcColor, " in on_source
     assert np.array_equal(again, never)

@@ -118,7 +118,7 @@ def test_version_1_scenes_load_with_their_light_moved_to_the_lighting_section() 
     old["focus"]["light_direction"] = [0.0, 0.0, 0.0]
     with pytest.raises(SceneError, match=r"lighting.direction must be a non-zero direction"):
         Scene.from_dict(old)
-    with pytest.raises(SceneError, match="unknown focus field\(s\) light_direction"):
+    with pytest.raises(SceneError, match=r"unknown focus field\(s\) light_direction"):
         Scene.from_dict({**Scene().to_dict(), "focus": {"light_direction": [0, 0, 1]}})
 
 

@@ -43,7 +43,9 @@ def add_lighting_arguments(p: argparse.ArgumentParser) -> None:
         help="the light LEFT degrees left of vertical, ABOVE degrees above the line of sight "
         "(default 16.7 26.6)",
     )
-    g.add_argument("--light-distance", type=float, metavar="MM", help="point light: mm from the centre")
+    g.add_argument(
+        "--light-distance", type=float, metavar="MM", help="point light: mm from the centre"
+    )
     g.add_argument("--shadow-step", type=float, metavar="VOX", help="shadow-ray step in voxels")
     g.add_argument(
         "--shadow-quality", type=float, metavar="Q", help="adaptive-sampling band, 0-1 of the range"
