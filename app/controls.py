@@ -14,14 +14,18 @@ SLIDER_STEPS = 1000
 
 
 class ValueSlider(QtWidgets.QWidget):
-    """A horizontal slider over a float range, with the value shown in data units."""
+    """A horizontal slider over a float range, with the value shown in data units (with
+    ``decimals`` decimals)."""
 
     valueChanged = QtCore.Signal(float)
 
-    def __init__(self, low: float, high: float, unit: str = "", parent=None) -> None:
+    def __init__(
+        self, low: float, high: float, unit: str = "", parent=None, *, decimals: int = 0
+    ) -> None:
         super().__init__(parent)
         self._low, self._high = float(low), float(high) if high > low else float(low) + 1.0
         self._unit = unit
+        self._decimals = decimals
         self.slider = QtWidgets.QSlider(QtCore.Qt.Orientation.Horizontal)
         self.slider.setRange(0, SLIDER_STEPS)
         self.label = QtWidgets.QLabel()
@@ -44,7 +48,7 @@ class ValueSlider(QtWidgets.QWidget):
         self._show(value)
 
     def _show(self, value: float) -> None:
-        self.label.setText(f"{value:.0f} {self._unit}".strip())
+        self.label.setText(f"{value:.{self._decimals}f} {self._unit}".strip())
 
     def _on_slider(self, _: int) -> None:
         value = self.value()

@@ -8,10 +8,11 @@ from pyvistaqt import QtInteractor
 import fcvr_vtk
 from fcvr_vtk import presets
 from fcvr_vtk.initial_scene import in_hounsfield_units, initial_scene
-from fcvr_vtk.scene import Adaptive, Lines, Scene, TimeCritical
+from fcvr_vtk.scene import Adaptive, Lighting, Lines, Scene, TimeCritical
 
 from .controls import ValueSlider, check, combo
 from .interaction_speed import InteractionSpeed
+from .lighting_panel import LightingPanel
 from .line_follow import LineFollower
 
 SHADING_MODELS = ["phong", "tone", "cel"]
@@ -106,6 +107,12 @@ class MainWindow(QtWidgets.QMainWindow):
         dock.setWidget(panel)
         dock.setFeatures(QtWidgets.QDockWidget.DockWidgetFeature.NoDockWidgetFeatures)
         self.addDockWidget(QtCore.Qt.DockWidgetArea.RightDockWidgetArea, dock)
+        self.lighting = LightingPanel(scene)
+        lighting_dock = QtWidgets.QDockWidget("Lighting", self)
+        lighting_dock.setObjectName("lighting-panel")
+        lighting_dock.setWidget(self.lighting)
+        lighting_dock.setFeatures(QtWidgets.QDockWidget.DockWidgetFeature.NoDockWidgetFeatures)
+        self.addDockWidget(QtCore.Qt.DockWidgetArea.RightDockWidgetArea, lighting_dock)
 
         self.lines.attach(self.handle)
         self._unobserve = scene.observe(self._scene_changed)
@@ -140,12 +147,13 @@ class MainWindow(QtWidgets.QMainWindow):
         self.view.render()
 
     def _set_preset(self, name: str) -> None:
-        """Take the preset's look, fitted to the scan; the view, the line choices and the speed
-        settings stay."""
+        """Take the preset's look, fitted to the scan; the view, the line choices, the speed
+        settings and the lighting stay."""
         chosen = initial_scene(self.volume, name)
         chosen.lines = Lines.from_dict(self.scene.lines.to_dict())
         chosen.time_critical = TimeCritical.from_dict(self.scene.time_critical.to_dict())
         chosen.adaptive = Adaptive.from_dict(self.scene.adaptive.to_dict())
+        chosen.lighting = Lighting.from_dict(self.scene.lighting.to_dict())
         self.scene.update_from(chosen, keep_camera=True)
 
     # -- scene -> widgets ----------------------------------------------------------------
@@ -176,6 +184,7 @@ class MainWindow(QtWidgets.QMainWindow):
     def closeEvent(self, event) -> None:  # noqa: N802 (Qt name)
         self._unobserve()
         self.speed.close()
+        self.lighting.close_panel()
         self.lines.close()
         self.view.close()
         super().closeEvent(event)

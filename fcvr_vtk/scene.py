@@ -556,8 +556,8 @@ class Lighting(_Section):
         Adaptive sampling (§5.3.1): the shadow ray steps 8 times finer while the value it samples
         is within this fraction of the data range of the isovalue; 0 never refines, 1 always.
     shadow_jitter : bool
-        Start each shadow ray a random fraction of a step from the hit (§5.3.2), a fixed pattern
-        per pixel (no flicker from frame to frame).
+        Start each shadow ray a random fraction of its first step from the hit (§5.3.2), a
+        fixed pattern per pixel (no flicker from frame to frame).
     shadow_jitter_animated : bool
         Draw a new jitter pattern every frame (noise that averages out over frames).
     shadow_transition : int

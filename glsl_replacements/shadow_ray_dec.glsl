@@ -7,8 +7,9 @@
 //   box (fc_shadowBoxExit 0: at the light only; a directional light always stops at the box).
 // - Adaptive sampling (§5.3.1): while a sample is within fc_shadowQuality (a fraction of the
 //   data range) of the isovalue the step is 1/8 of fc_shadowStep (mm).
-// - Jitter (§5.3.2): the first sample lies fc_shadowStart mm plus a random fraction of a step
-//   from p, a hash of the pixel (and of fc_shadowSeed, which changes per frame only if asked).
+// - Jitter (§5.3.2): the first sample lies fc_shadowStart mm plus a random fraction of the first
+//   step from p, a hash of the pixel (and of fc_shadowSeed, which changes per frame only if
+//   asked).
 
 // A uniform random number in [0, 1) from the pixel and the seed (Wang's integer hash).
 float fc_pixelRandom()
@@ -39,7 +40,9 @@ float fc_shadow(vec3 p, vec3 L, float lightMM)
   }
   float coarse = fc_shadowStep;
   float fine = 0.125 * coarse;
-  float t = fc_shadowStart + (fc_shadowJitter != 0 ? fc_pixelRandom() * coarse : 0.0);
+  // the hit lies on the isovalue, so with adaptive sampling the first step is a fine one
+  float first = fc_shadowQuality > 0.0 ? fine : coarse;
+  float t = fc_shadowStart + (fc_shadowJitter != 0 ? fc_pixelRandom() * first : 0.0);
   int entries = 0;
   bool inside = false;
   for (int i = 0; i < 1000000 && t < endMM; ++i)

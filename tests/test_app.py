@@ -187,3 +187,38 @@ def test_an_isovalue_change_draws_one_frame(window, qtbot, lines_on):
         fresh = window.lines._extractor.extract(window.view.renderer.GetActiveCamera(), kinds="contours")
         shown = window.lines.current
         assert shown.n_points == fresh.n_points and np.allclose(shown.points, fresh.points, atol=1e-4)
+
+
+def test_lighting_toggles_and_sliders_edit_the_scene_live(window):
+    """Shadows and AO check boxes rebuild the shader once; the light and parameter sliders are
+    uniforms: they re-render without a rebuild. The panel follows console changes."""
+    panel = window.lighting
+    fcv = window.handle.focus_context
+    first = _frame(window)
+    panel.shadows.setChecked(True)
+    panel.ao.setChecked(True)
+    assert window.scene.lighting.shadows and window.scene.lighting.ao
+    lit = _frame(window)
+    assert np.abs(lit - first).mean() > 0.2, "shadows and occlusion changed nothing"
+    builds = fcv.shader_builds
+    panel.left.slider.setValue(panel.left.slider.value() - 200)  # the light swings right
+    assert window.scene.lighting.direction[0] > 0.0
+    panel.softness.slider.setValue(500)
+    assert window.scene.lighting.shadow_transition == 10
+    panel.darkening.slider.setValue(1000)
+    assert window.scene.lighting.ao_darkening == 1.0
+    moved = _frame(window)
+    assert fcv.shader_builds == builds, "a lighting slider rebuilt the shader"
+    assert np.abs(moved - lit).mean() > 0.2, "moving the light changed nothing"
+    window.scene.lighting.shadows = False  # from the console
+    assert not panel.shadows.isChecked() and not panel.softness.isEnabled()
+    window.scene.lighting.direction = (0.0, 1.0, 1.0)
+    assert abs(panel.above.value() - 45.0) < 0.1 and abs(panel.left.value()) < 0.4
+
+
+def test_light_angles_invert_light_direction():
+    from fcvr_app.lighting_panel import light_angles
+    from fcvr_vtk.scene import light_direction
+
+    for left, above in ((16.7, 26.6), (-120.0, 80.0), (170.0, 5.0)):
+        assert np.allclose(light_angles(light_direction(left, above)), (left, above))

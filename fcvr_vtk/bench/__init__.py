@@ -15,6 +15,7 @@ SUITES: dict[str, str] = {
     "render": "render_suite",
     "lines": "lines_suite",
     "speed": "speed_suite",
+    "lighting": "lighting_suite",
 }
 
 __all__ = ["SUITES", "Plot", "Series", "SuiteResult", "Table"]

@@ -25,11 +25,10 @@ from pathlib import Path
 import numpy as np
 
 from ..render import OffscreenRenderer
-from ..render.reference import VTKReference
 from ..render.shadow_probes import iou, sphere_over_slab
 from ..scene import Scene
 from ..volume import Volume
-from .lighting_vtk import vtk_ssao, vtk_surface_shadows
+from .lighting_vtk import vtk_shaded, vtk_ssao, vtk_surface_shadows
 from .load_suite import shared_data
 from .result import SuiteResult, Table
 
@@ -155,8 +154,7 @@ def _cost_rows(size, repeats) -> list[dict]:
                 "shadows + AO": {"shadows": True, "ao": True},
             }
             frames = {k: _timer(r, v) for k, v in configs.items()}
-            shaded = VTKReference(volume, scene, size)
-            shaded.property.ShadeOn()
+            shaded = vtk_shaded(volume, scene, size)
             frames["VTK per-sample Phong context"] = shaded.frame
             times = _interleaved(frames, repeats)
             shaded.close()
@@ -231,8 +229,9 @@ def _vtk_shadow_rows(size, repeats) -> list[dict]:
 
 
 # -- ambient occlusion ---------------------------------------------------------------------------
-def _rmse(a: np.ndarray, b: np.ndarray) -> float:
-    return float(np.sqrt(np.mean((a[..., :3].astype(float) - b[..., :3].astype(float)) ** 2)))
+def _effect(with_ao: np.ndarray, without: np.ndarray) -> np.ndarray:
+    """What an occlusion method changed in an image: the RGB difference (H, W, 3)."""
+    return with_ao[..., :3].astype(float) - without[..., :3].astype(float)
 
 
 def _ao_rows(size, repeats) -> list[dict]:
@@ -244,48 +243,56 @@ def _ao_rows(size, repeats) -> list[dict]:
         volume, scene = loaded
         scene.focus.enabled = False  # the context alone: what every method occludes
         scene.lighting.ao_darkening, scene.lighting.ao_opacity = 1.0, 0.0
+        configs = {
+            "none": {"ao": False},
+            "6 neighbours": {"ao": True, "ao_neighbours": 6},
+            "26 neighbours (reference)": {"ao": True, "ao_neighbours": 26},
+        }
         with OffscreenRenderer(volume, scene, size) as r:
             images = {}
-            configs = {
-                "none": {"ao": False},
-                "6 neighbours": {"ao": True, "ao_neighbours": 6},
-                "26 neighbours (reference)": {"ao": True, "ao_neighbours": 26},
-            }
             for k, v in configs.items():
                 for key, value in v.items():
                     setattr(scene.lighting, key, value)
                 images[k] = r.render(layers=False).rgba
             frames = {k: _timer(r, v) for k, v in configs.items()}
-            plain = VTKReference(volume, scene, size)
+            shaded = vtk_shaded(volume, scene, size)
             ssao = vtk_ssao(volume, scene, size, radius_mm=4.0 * min(volume.spacing))
-            images["VTK composite"] = plain.render()
-            images["VTK composite + vtkSSAOPass"] = ssao.render()
-            frames["VTK composite"] = plain.frame
-            frames["VTK composite + vtkSSAOPass"] = ssao.frame
+            images["VTK shaded composite"] = shaded.render()
+            images["VTK shaded + vtkSSAOPass"] = ssao.render()
+            frames["VTK shaded composite"] = shaded.frame
+            frames["VTK shaded + vtkSSAOPass"] = ssao.frame
             times = _interleaved(frames, repeats)
-            plain.close()
+            shaded.close()
             ssao.close()
-        reference = images["26 neighbours (reference)"]
-        effect = _rmse(images["none"], reference)
-        for k in images:
-            base = "VTK composite" if k.startswith("VTK") else "none"
-            error = _rmse(images[k], reference)
+        reference = _effect(images["26 neighbours (reference)"], images["none"])
+        scale = float(np.sqrt(np.mean(reference**2)))
+        for k, base in (
+            ("6 neighbours", "none"),
+            ("26 neighbours (reference)", "none"),
+            ("VTK shaded + vtkSSAOPass", "VTK shaded composite"),
+        ):
+            effect = _effect(images[k], images[base])
+            error = float(np.sqrt(np.mean((effect - reference) ** 2)))
             rows.append(
                 {
                     "dataset": name,
                     "method": k,
                     "median frame (s)": times[k],
-                    "× no AO": times[k] / times[base],
-                    "RGB RMSE vs reference": error,
-                    "share of the reference's effect": 1.0 - error / effect if effect else 0.0,
+                    "× without it": times[k] / times[base],
+                    "effect RMS (0-255)": float(np.sqrt(np.mean(effect**2))),
+                    "effect error vs reference": error,
+                    "relative error": error / scale if scale else 0.0,
+                    "correlation with reference": float(
+                        np.corrcoef(effect.ravel(), reference.ravel())[0, 1]
+                    ),
                 }
             )
     return rows
 
 
 def run(quick: bool = False) -> SuiteResult:
-    size = (192, 192) if quick else (384, 384)
-    repeats = 2 if quick else 5
+    size = (192, 192) if quick else (320, 320)
+    repeats = 2 if quick else 4
     load_before = os.getloadavg()
     scenario = sphere_over_slab()
     quality_rows, transition_rows = _quality_rows(
@@ -356,11 +363,11 @@ def run(quick: bool = False) -> SuiteResult:
                 "Ambient occlusion against a reference",
                 list(ao_rows[0].keys()) if ao_rows else ["dataset"],
                 ao_rows,
-                note="Context only (focus off), darkening 1, opacity weight 0. Reference: our "
-                "26-neighbour occlusion. 'Share of the reference's effect' = 1 - RMSE(method, "
-                "reference) / RMSE(no AO, reference). vtkSSAOPass (radius 4 voxels, 32 samples, "
-                "blur) occludes in screen space from the volume's depth; it is timed against "
-                "VTK's plain composite.",
+                note="Context only (focus off), darkening 1, opacity weight 0. A method's "
+                "effect is the RGB change it makes to its image without it; the reference is "
+                "our 26-neighbour occlusion's. vtkSSAOPass (radius 4 voxels, 32 samples, blur) "
+                "occludes in screen space from the volume's depth and needs VTK's per-sample "
+                "shading: it is timed and compared against VTK's shaded composite.",
             ),
         ],
     )

@@ -11,7 +11,7 @@ from ..render.shadow_probes import world_to_eye
 from ..scene import Scene
 from ..volume import Volume
 
-__all__ = ["vtk_surface_shadows", "vtk_ssao"]
+__all__ = ["vtk_surface_shadows", "vtk_shaded", "vtk_ssao"]
 
 
 def _scene_light(reference: VTKReference, scene: Scene, volume: Volume) -> None:
@@ -65,12 +65,22 @@ def vtk_surface_shadows(
     return ref
 
 
-def vtk_ssao(volume: Volume, scene: Scene, size: tuple[int, int], radius_mm: float) -> VTKReference:
-    """VTK's plain composite of ``scene``'s context, drawn through a ``vtkSSAOPass`` that
-    occludes with the volume's depth (samples past the pass's opacity threshold)."""
+def vtk_shaded(volume: Volume, scene: Scene, size: tuple[int, int]) -> VTKReference:
+    """VTK's composite of ``scene``'s context with its per-sample Phong shading (Shade on, a
+    headlight): what a per-sample gradient costs, and what vtkSSAOPass needs."""
+    ref = VTKReference(volume, scene, size)
+    ref.property.ShadeOn()
+    return ref
+
+
+def vtk_ssao(
+    volume: Volume, scene: Scene, size: tuple[int, int], radius_mm: float
+) -> VTKReference:
+    """:func:`vtk_shaded` drawn through a ``vtkSSAOPass`` that occludes with the volume's depth
+    (the first sample where the ray's opacity passes the pass's threshold)."""
     from vtkmodules.vtkRenderingOpenGL2 import vtkRenderStepsPass, vtkSSAOPass
 
-    ref = VTKReference(volume, scene, size)
+    ref = vtk_shaded(volume, scene, size)
     steps = vtkRenderStepsPass()
     ssao = vtkSSAOPass()
     ssao.SetDelegatePass(steps)

@@ -21,7 +21,8 @@ class VTKReference:
     """A plain ``vtkOpenGLGPUVolumeRayCastMapper`` window for ``scene``'s context and camera.
 
     ``blend="composite"`` composites the context transfer function; ``blend="isosurface"`` uses
-    VTK's iso-surface blend mode at ``scene.focus.iso`` (no refinement, unshaded).
+    VTK's iso-surface blend mode at ``scene.focus.iso`` (no refinement, unshaded). ``renderer``,
+    ``mapper`` and ``property`` are VTK's objects, for benchmarks that switch on VTK features.
     """
 
     def __init__(
@@ -32,15 +33,15 @@ class VTKReference:
 
         self.window = offscreen.render_window(size)
         self.window.SetAlphaBitPlanes(1)
-        renderer = vtkRenderer()
+        self.renderer = renderer = vtkRenderer()
         renderer.SetBackgroundAlpha(0.0)
         self.window.AddRenderer(renderer)
-        mapper = vtkOpenGLGPUVolumeRayCastMapper()
+        self.mapper = mapper = vtkOpenGLGPUVolumeRayCastMapper()
         mapper.SetInputData(volume.to_vtk())
         mapper.SetAutoAdjustSampleDistances(0)
         mapper.SetLockSampleDistanceToInputSpacing(0)
         mapper.SetSampleDistance(scene.sampling.step * min(volume.spacing))
-        prop = vtkVolumeProperty()
+        self.property = prop = vtkVolumeProperty()
         prop.SetInterpolationTypeToLinear()
         apply_context(prop, scene.context)
         if blend == "isosurface":
