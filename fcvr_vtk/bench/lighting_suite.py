@@ -163,6 +163,9 @@ def _cost_rows(size, repeats) -> list[dict]:
         row["Phong two-level (s)"] = base
         for k in ("shadows", "AO", "shadows + AO", "VTK per-sample Phong context"):
             row[f"{k} ×"] = times[k] / base
+        row["shadows + AO / VTK per-sample Phong"] = (
+            times["shadows + AO"] / times["VTK per-sample Phong context"]
+        )
         rows.append(row)
     return rows
 
@@ -256,7 +259,8 @@ def _ao_rows(size, repeats) -> list[dict]:
                 images[k] = r.render(layers=False).rgba
             frames = {k: _timer(r, v) for k, v in configs.items()}
             shaded = vtk_shaded(volume, scene, size)
-            ssao = vtk_ssao(volume, scene, size, radius_mm=4.0 * min(volume.spacing))
+            diagonal = float(np.linalg.norm(np.ptp(np.asarray(volume.corners), axis=0)))
+            ssao = vtk_ssao(volume, scene, size, scene_mm=diagonal)
             images["VTK shaded composite"] = shaded.render()
             images["VTK shaded + vtkSSAOPass"] = ssao.render()
             frames["VTK shaded composite"] = shaded.frame
@@ -310,13 +314,16 @@ def run(quick: bool = False) -> SuiteResult:
     load_after = os.getloadavg()
     both = [r["shadows + AO ×"] for r in cost]
     shadows_only = [r["shadows ×"] for r in cost]
+    vs_phong = [r["shadows + AO / VTK per-sample Phong"] for r in cost]
     vs_vtk = [r["ours / VTK shadows"] for r in vtk_rows]
     summary = (
         f"Viewport {size[0]}×{size[1]}, median of {repeats} frames, configurations taking turns "
         f"frame by frame; load average {load_before[0]:.1f} before, {load_after[0]:.1f} after "
         f"(2 cores shared with other users: ratios, not absolute times). Shadows + AO against "
         f"the Phong-only two-level render: {', '.join(f'{x:.2f}' for x in both)}× "
-        f"(goal ≤ {COST_GOAL}×; shadows alone {', '.join(f'{x:.2f}' for x in shadows_only)}×). "
+        f"(goal ≤ {COST_GOAL}×; shadows alone {', '.join(f'{x:.2f}' for x in shadows_only)}×); "
+        f"against a per-sample Phong context, the thesis's baseline, whose gradient fetches its AO "
+        f"reused: {', '.join(f'{x:.2f}' for x in vs_phong)}×. "
         f"Against VTK's volumetric shadows at their IoU: ours takes "
         f"{', '.join(f'{x:.2f}' for x in vs_vtk)}× VTK's time (goal ≤ {VTK_GOAL}×)."
     )
@@ -365,7 +372,9 @@ def run(quick: bool = False) -> SuiteResult:
                 ao_rows,
                 note="Context only (focus off), darkening 1, opacity weight 0. A method's "
                 "effect is the RGB change it makes to its image without it; the reference is "
-                "our 26-neighbour occlusion's. vtkSSAOPass (radius 4 voxels, 32 samples, blur) "
+                "our 26-neighbour occlusion's. vtkSSAOPass (radius 0.1 and bias 0.001 of the "
+                "volume's diagonal as 3D Slicer sets them, 128 samples, blur, opacity threshold "
+                "0.1) "
                 "occludes in screen space from the volume's depth and needs VTK's per-sample "
                 "shading: it is timed and compared against VTK's shaded composite.",
             ),

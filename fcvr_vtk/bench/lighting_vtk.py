@@ -74,20 +74,25 @@ def vtk_shaded(volume: Volume, scene: Scene, size: tuple[int, int]) -> VTKRefere
 
 
 def vtk_ssao(
-    volume: Volume, scene: Scene, size: tuple[int, int], radius_mm: float
+    volume: Volume, scene: Scene, size: tuple[int, int], scene_mm: float
 ) -> VTKReference:
     """:func:`vtk_shaded` drawn through a ``vtkSSAOPass`` that occludes with the volume's depth
-    (the first sample where the ray's opacity passes the pass's threshold)."""
-    from vtkmodules.vtkRenderingOpenGL2 import vtkRenderStepsPass, vtkSSAOPass
+    (the first sample where the ray's opacity passes the pass's threshold). Radius and bias as
+    3D Slicer sets them for a scene ``scene_mm`` across (0.1 and 0.001 of it)."""
+    from vtkmodules.vtkRenderingOpenGL2 import vtkRenderStepsPass, vtkSSAOPass, vtkTextureObject
 
     ref = vtk_shaded(volume, scene, size)
+    ref.window.SetMultiSamples(0)
     steps = vtkRenderStepsPass()
     ssao = vtkSSAOPass()
     ssao.SetDelegatePass(steps)
-    ssao.SetRadius(radius_mm)
-    ssao.SetKernelSize(32)
+    ssao.SetRadius(0.1 * scene_mm)
+    ssao.SetBias(0.001 * scene_mm)
+    ssao.SetKernelSize(128)
     ssao.BlurOn()
-    ssao.SetVolumeOpacityThreshold(0.05)
+    # the volume mapper copies the depth texture only in this format (VTK's own SSAO volume test)
+    ssao.SetDepthFormat(vtkTextureObject.Fixed32)
+    ssao.SetVolumeOpacityThreshold(0.1)
     ref.renderer.SetPass(ssao)
     ref.ssao = ssao  # keep the pass alive with the window
     return ref
