@@ -159,3 +159,44 @@ def test_the_gpu_copy_of_a_mirrored_grid_holds_its_voxels_where_they_are() -> No
                 fitted.array[ijk[:, 2], ijk[:, 1], ijk[:, 0]],
             ]
             assert np.array_equal(_world_samples(image), expected[np.lexsort(expected.T[::-1])])
+
+
+def test_a_real_ct_saved_as_a_radiological_nifti_renders_the_same(shared_data, tmp_path) -> None:
+    """The abdomen CT with its voxels stored the other way along i (the radiological LAS layout
+    FSL writes): written as NIfTI, loaded back, it renders like the original."""
+    import SimpleITK as sitk
+
+    from fcvr_vtk.initial_scene import initial_scene
+    from fcvr_vtk.io import load
+
+    original = load(shared_data / "ct-abdomen-nifti" / "example_ct.nii.gz")
+    last_i = np.array([original.dimensions[0] - 1, 0, 0])
+    image = sitk.GetImageFromArray(np.ascontiguousarray(original.array[:, :, ::-1]))
+    image.SetSpacing(original.spacing)
+    image.SetOrigin(tuple(original.index_to_world(last_i)))
+    image.SetDirection((original.direction * [-1, 1, 1]).ravel().tolist())
+    sitk.WriteImage(image, str(tmp_path / "las.nii.gz"))
+    mirrored = load(tmp_path / "las.nii.gz")
+    assert mirrored.mirrored and not original.mirrored
+
+    ref, result = (render_image(v, initial_scene(original), SIZE) for v in (original, mirrored))
+    assert _coverage(ref.rgba) > 0.1
+    assert np.abs(result.rgba[..., :3].astype(float) - ref.rgba[..., :3]).mean() <= 2.0
+    hit = np.isfinite(ref.focus_depth)
+    assert hit.mean() > 0.08 and (np.isfinite(result.focus_depth) ^ hit).sum() <= 0.01 * hit.sum()
+    both = hit & np.isfinite(result.focus_depth)
+    depth = np.median(np.abs(result.focus_depth[both] - ref.focus_depth[both]))
+    assert depth <= 0.05 * min(original.spacing)  # measured: 0.002/255 and 0.0001 mm
+
+
+def test_fcvr_info_names_the_axes_and_a_mirrored_grid(tmp_path, capsys) -> None:
+    import SimpleITK as sitk
+
+    from fcvr_vtk.cli import main
+
+    image = sitk.GetImageFromArray(np.zeros((3, 4, 5), np.int16))
+    image.SetDirection(np.diag([-1.0, 1.0, 1.0]).ravel().tolist())  # FSL's radiological layout
+    sitk.WriteImage(image, str(tmp_path / "las.nii.gz"))
+    assert main(["info", str(tmp_path / "las.nii.gz")]) == 0
+    out = capsys.readouterr().out
+    assert "axes:        i->R j->P k->S (a mirrored grid: left-handed)" in out.splitlines()

@@ -2,10 +2,10 @@
 :mod:`orientation_grids`) stored in each of the 48 signed axis permutations of an anisotropic,
 strongly non-cubic grid, and on three oblique grids (one mirrored), renders to the same image,
 focus depth and contour lines (running the same way) as on the identity grid; ``fcvr info``
-reports each file's direction and origin.
+reports each file's direction, origin, axis letters and handedness.
 
-Tolerances (the issue's): image mean |Δ| ≤ 2/255, focus depth median ≤ 0.05 voxel, contour lines
-within 0.1 voxel (95 % of their pieces; none farther than 0.5 voxel). Measured: the signed
+Tolerances (the issue's): image mean |Δ| ≤ 2/255, focus depth median ≤ 0.05 voxel, contour
+lines within 0.1 voxel (95 % of their pieces; none farther than 0.5 voxel). Measured: the signed
 permutations give bit-identical images and depths and lines within 0.011 voxel (95 %; how the
 mesh triangulates a cell depends on the axis order); the oblique grids, which sample the phantom
 at other positions, 0.12/255, 0.024 voxel and 0.092 voxel.
@@ -47,6 +47,8 @@ def _name(direction: np.ndarray) -> str:
 
 
 PERMUTATIONS = {_name(d): d for d in signed_permutations()}
+#: the patient direction (LPS) of each signed world axis
+_LETTERS = {"+x": "L", "-x": "R", "+y": "P", "-y": "A", "+z": "S", "-z": "I"}
 
 
 def _scene() -> Scene:
@@ -154,9 +156,12 @@ def test_fcvr_info_reports_every_grid_order(suffix, tmp_path, capsys) -> None:
         _write(direction, origin, path)
         assert main(["info", "--json", str(path)]) == 0
         report = json.loads(capsys.readouterr().out)
+        axes = "".join(_LETTERS[_name(direction)[2 * c : 2 * c + 2]] for c in range(3))
         if not (
             np.allclose(report["direction"], direction, atol=1e-5)
             and np.allclose(report["origin"], origin, atol=1e-3)
+            and report["axes"] == axes
+            and report["mirrored"] == (np.linalg.det(direction) < 0)
         ):
-            wrong.append(f"{name}: {report['direction']} at {report['origin']}")
+            wrong.append(f"{name}: {report['direction']} at {report['origin']}, {report['axes']}")
     assert not wrong, f"{suffix}: " + "; ".join(wrong)

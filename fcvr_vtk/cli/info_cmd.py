@@ -14,6 +14,8 @@ import warnings
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from ..io import DicomScan, LoadWarning, load, scan_dicom
 from ..volume import Volume
 from .progress import terminal_progress
@@ -38,6 +40,8 @@ def describe(volume: Volume, scan: DicomScan | None) -> dict[str, Any]:
         "spacing": [round(s, 6) for s in volume.spacing],
         "origin": [round(o, 4) for o in volume.origin],
         "direction": [[round(float(x), 6) for x in row] for row in volume.direction],
+        "axes": axis_letters(volume.direction),
+        "mirrored": volume.mirrored,
         "dtype": str(volume.dtype),
         "value_range": [lo, hi],
         "modality": volume.modality,
@@ -52,6 +56,16 @@ def describe(volume: Volume, scan: DicomScan | None) -> dict[str, Any]:
             {"file": str(u.path.relative_to(scan.folder)), "reason": u.reason} for u in scan.unreadable
         ]
     return report
+
+
+def axis_letters(direction) -> str:
+    """Where the i, j, k axes point, one patient-direction letter each (the nearest of L/R, P/A,
+    S/I in LPS): ``"LPS"`` for an axial scan stored the DICOM way, ``"RPS"`` mirrored along i."""
+    out = ""
+    for column in np.asarray(direction, float).T:
+        world = int(np.abs(column).argmax())
+        out += ("LR", "PA", "SI")[world][int(column[world] < 0)]
+    return out
 
 
 def _vector(v) -> str:
@@ -92,6 +106,8 @@ def _text(r: dict[str, Any]) -> str:
         f"origin:      {_vector(r['origin'])} mm (LPS)",
         "direction:   "  # the matrix's columns: where the i, j, k axes point in LPS
         + "  ".join(f"{axis}: ({_vector(col)})" for axis, col in zip("ijk", zip(*r["direction"]))),
+        f"axes:        {' '.join(f'{a}->{c}' for a, c in zip('ijk', r['axes']))}"
+        + (" (a mirrored grid: left-handed)" if r["mirrored"] else ""),
         f"data type:   {r['dtype']}",
         f"value range: {r['value_range'][0]:g} .. {r['value_range'][1]:g}",
         f"modality:    {r['modality'] or '-'}",
