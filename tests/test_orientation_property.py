@@ -2,7 +2,9 @@
 :mod:`orientation_grids`) stored in each of the 48 signed axis permutations of an anisotropic,
 strongly non-cubic grid, and on three oblique grids (one mirrored), renders to the same image,
 focus depth and contour lines (running the same way) as on the identity grid; ``fcvr info``
-reports each file's direction, origin, axis letters and handedness.
+reports each file's direction, origin, axis letters and handedness. Focus shadows (the shadow
+rays march through the GPU copy) fall on the same pixels on grids mirrored along each axis and on
+a turned one.
 
 Tolerances (the issue's): image mean |Δ| ≤ 2/255, focus depth median ≤ 0.05 voxel, contour
 lines within 0.1 voxel (95 % of their pieces; none farther than 0.5 voxel). Measured: the signed
@@ -165,3 +167,31 @@ def test_fcvr_info_reports_every_grid_order(suffix, tmp_path, capsys) -> None:
         ):
             wrong.append(f"{name}: {report['direction']} at {report['origin']}, {report['axes']}")
     assert not wrong, f"{suffix}: " + "; ".join(wrong)
+
+
+def _shadowed(volume: Volume) -> np.ndarray:
+    """RGB of the phantom with focus shadows cast by a light from the viewer's right."""
+    scene = _scene()
+    scene.lighting.direction = (0.9, 0.4, 0.2)
+    scene.lighting.shadows = True
+    return render_image(volume, scene, SIZE, layers=False).rgba[..., :3].astype(float)
+
+
+@pytest.fixture(scope="module")
+def identity_shadows() -> tuple[np.ndarray, np.ndarray]:
+    """The shadowed image of the identity grid and its shadow: where it is darker than unlit."""
+    lit = _shadowed(reference())
+    unlit = render_image(reference(), _scene(), SIZE, layers=False).rgba[..., :3]
+    shadow = (unlit - lit).max(axis=-1) > 10
+    assert shadow.sum() >= 20  # the legs shade the big sphere
+    return lit, shadow
+
+
+@pytest.mark.parametrize("name", ["-x+y+z", "+x-y+z", "+x+y-z", "+y-x+z"])
+def test_shadows_fall_the_same_way_on_every_grid(name, identity_shadows) -> None:
+    """The shadow rays march through the GPU copy's texture: mirrored along each axis, or turned
+    (i, j swapped), the shadow falls on the same pixels."""
+    lit, shadow = identity_shadows
+    image = _shadowed(signed_permutation_grid(PERMUTATIONS[name]))
+    assert np.abs(image - lit).mean() <= 2.0
+    assert ((np.abs(image - lit).max(axis=-1) > 10) & shadow).sum() <= 0.05 * shadow.sum()
