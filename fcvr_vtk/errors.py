@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["FcvrError", "VolumeLoadError", "MemoryBudgetError", "SceneError"]
+__all__ = ["FcvrError", "VolumeLoadError", "MemoryBudgetError", "SceneError", "ParameterError"]
 
 
 class FcvrError(Exception):
@@ -29,3 +29,8 @@ class MemoryBudgetError(VolumeLoadError):
 
 class SceneError(FcvrError, ValueError):
     """A scene value is out of range or of the wrong kind."""
+
+
+class ParameterError(FcvrError, ValueError):
+    """An argument of a library call is out of range (e.g. a smoothing scale wider than the
+    volume)."""

@@ -13,26 +13,37 @@ import argparse
 import json
 from pathlib import Path
 
-from ..camera import Camera
 from ..errors import FcvrError
 from ..lines import KINDS, MODES, LineExtractor
 from ..lines.compare import pieces
 from ..lines.extract import MIN_ANGLE_DEG, MIN_STRENGTH
 from ..initial_scene import initial_scene
+from ..scene import Focus, Lines, SceneCamera
 from .source import add_source_arguments, load_source
+from .values import number, scene_value
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
     p = sub.add_parser("lines", help="extract contours / suggestive contours to a .vtp file")
     add_source_arguments(p, required=True)
-    p.add_argument("--iso", type=float, metavar="V", help="isovalue (default: the preset's)")
     p.add_argument(
-        "--azimuth", type=float, default=0.0, metavar="A", help="degrees about the superior axis"
+        "--iso", type=scene_value(Focus, "iso"), metavar="V", help="isovalue (default: the preset's)"
     )
     p.add_argument(
-        "--elevation", type=float, default=0.0, metavar="E", help="degrees towards the head"
+        "--azimuth",
+        type=scene_value(SceneCamera, "azimuth"),
+        default=0.0,
+        metavar="A",
+        help="degrees about the superior axis",
     )
-    p.add_argument("--zoom", type=float, default=1.0, metavar="Z")
+    p.add_argument(
+        "--elevation",
+        type=scene_value(SceneCamera, "elevation"),
+        default=0.0,
+        metavar="E",
+        help="degrees towards the head",
+    )
+    p.add_argument("--zoom", type=scene_value(SceneCamera, "zoom"), default=1.0, metavar="Z")
     p.add_argument("--parallel", action="store_true", help="parallel projection")
     p.add_argument(
         "--kinds",
@@ -45,25 +56,30 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--mode", choices=MODES, default="full")
     p.add_argument(
         "--min-angle",
-        type=float,
+        type=scene_value(Lines, "min_angle_deg"),
         default=MIN_ANGLE_DEG,
         metavar="DEG",
         help="suggestive contours: least angle between view and surface (θ_c)",
     )
     p.add_argument(
         "--min-strength",
-        type=float,
+        type=scene_value(Lines, "min_strength"),
         default=MIN_STRENGTH,
         metavar="S",
         help="suggestive contours: least D_w κ_r · ℓ², ℓ = half the box diagonal (t_d)",
     )
     p.add_argument(
         "--sigma",
-        type=float,
+        type=number(lo=0.0),
         metavar="MM",
         help="scale of the derivatives in mm (default: the finest spacing; 0: none)",
     )
-    p.add_argument("--threads", type=int, metavar="N", help="worker threads (default: all CPUs)")
+    p.add_argument(
+        "--threads",
+        type=number(lo=1, integer=True),
+        metavar="N",
+        help="worker threads (default: all CPUs)",
+    )
     p.add_argument("-o", "--output", type=Path, required=True, metavar="OUT.vtp")
     p.add_argument("--report", type=Path, metavar="OUT.json", help="write counts, lengths, timings")
     return p
@@ -105,7 +121,9 @@ def run(args: argparse.Namespace) -> int:
         raise FcvrError(f"the output must be a .vtp file, got {args.output}")
     volume = load_source(args, "lines")
     iso = _iso(args, volume)
-    camera = Camera(args.azimuth, args.elevation, args.zoom, args.parallel)
+    camera = SceneCamera(
+        azimuth=args.azimuth, elevation=args.elevation, zoom=args.zoom, parallel=args.parallel
+    )
     extractor = LineExtractor(volume, iso, threads=args.threads, sigma=args.sigma)
     lines = extractor.extract(
         camera, args.kinds, args.mode, min_angle_deg=args.min_angle, min_strength=args.min_strength
@@ -115,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
     args.output.parent.mkdir(parents=True, exist_ok=True)
     lines.save(str(args.output))
     report = summary(lines, extractor, args.kinds)
-    report.update(iso=iso, camera=vars(camera), mode=args.mode, threads=extractor.threads)
+    report.update(iso=iso, camera=camera.to_dict(), mode=args.mode, threads=extractor.threads)
     counts = ", ".join(
         f"{k}: {v['polylines']} polylines, {v['length_mm']:.0f} mm"
         for k, v in report["kinds"].items()

@@ -12,10 +12,11 @@ from pathlib import Path
 
 from ..errors import FcvrError
 from ..initial_scene import initial_scene
-from ..scene import SHADING_MODELS, Scene
+from ..scene import SHADING_MODELS, Focus, Sampling, Scene, SceneCamera
 from .lighting_args import add_lighting_arguments, apply_lighting
 from .output import write_output
 from .source import add_source_arguments, load_source, source_path
+from .values import scene_value
 
 #: final-image renders timed for the report's median (after the first, compiling one)
 TIMED_FRAMES = 3
@@ -26,7 +27,9 @@ log = logging.getLogger(__name__)
 def add_parser(sub) -> argparse.ArgumentParser:
     p = sub.add_parser("render", help="render a scan focus + context to a PNG")
     add_source_arguments(p, required=True)
-    p.add_argument("--iso", type=float, metavar="V", help="focus isovalue in data units")
+    p.add_argument(
+        "--iso", type=scene_value(Focus, "iso"), metavar="V", help="focus isovalue in data units"
+    )
     p.add_argument(
         "--preset", metavar="P", help="scene preset (default: chosen for the scan, as by fcvr open)"
     )
@@ -39,9 +42,21 @@ def add_parser(sub) -> argparse.ArgumentParser:
         default=(512, 512),
         help="image size in pixels",
     )
-    p.add_argument("--azimuth", type=float, metavar="A", help="degrees about the superior axis")
-    p.add_argument("--elevation", type=float, metavar="E", help="degrees towards the head")
-    p.add_argument("--step", type=float, metavar="S", help="ray step in voxels")
+    p.add_argument(
+        "--azimuth",
+        type=scene_value(SceneCamera, "azimuth"),
+        metavar="A",
+        help="degrees about the superior axis",
+    )
+    p.add_argument(
+        "--elevation",
+        type=scene_value(SceneCamera, "elevation"),
+        metavar="E",
+        help="degrees towards the head",
+    )
+    p.add_argument(
+        "--step", type=scene_value(Sampling, "step"), metavar="S", help="ray step in voxels"
+    )
     p.add_argument(
         "--lines", metavar="KINDS", help="line drawings over the image: contours,suggestive"
     )

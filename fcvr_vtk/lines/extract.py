@@ -42,7 +42,7 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
-from ..errors import FcvrError
+from ..errors import FcvrError, ParameterError
 from ..volume import Volume
 from . import chain, nodes, tiles
 from .parallel import map_ordered, map_runs, packets, pooled, resolve_threads
@@ -80,6 +80,18 @@ def _kinds(kinds: str | Iterable[str]) -> tuple[str, ...]:
     return kinds
 
 
+def _checked_sigma(volume: Volume, sigma: float) -> float:
+    """``sigma`` when it is a finite scale from 0 to the volume's diagonal (a wider Gaussian only
+    flattens the whole volume, and a huge one cannot be built)."""
+    diagonal = float(np.linalg.norm((np.asarray(volume.dimensions) - 1) * volume.spacing))
+    value = float(sigma)
+    if not (math.isfinite(value) and 0 <= value <= diagonal):
+        raise ParameterError(
+            f"sigma must be between 0 and {diagonal:.4g} mm (the volume's diagonal), got {value:g}"
+        )
+    return value
+
+
 class LineExtractor:
     """Line extraction from one volume at one isovalue, keeping the view-independent stage.
 
@@ -110,7 +122,7 @@ class LineExtractor:
         self.volume = volume
         self.iso = float(iso)
         self.threads = resolve_threads(threads)
-        self.sigma = sigma
+        self.sigma = None if sigma is None else _checked_sigma(volume, sigma)
         self._surface: IsoSurface | None = None
         self._previous: dict[str, np.ndarray] = {}
         self._previous_eye: Eye | None = None
