@@ -1,4 +1,4 @@
-"""Checks every reader applies: scalar 3-D data, complete files, even slices, finite values.
+"""Checks every reader applies: scalar 3-D data, valid and complete files, even slices, finite values.
 
 Problems the user can still work with become warnings (:class:`LoadWarning`, also kept in
 ``volume.metadata["warnings"]``); the others raise :class:`~fcvr_vtk.errors.VolumeLoadError`.
@@ -7,6 +7,7 @@ Problems the user can still work with become warnings (:class:`LoadWarning`, als
 from __future__ import annotations
 
 import gzip
+import math
 import struct
 import warnings
 from collections.abc import Sequence
@@ -17,7 +18,7 @@ import numpy as np
 from ..errors import VolumeLoadError
 from ..volume import Volume
 
-__all__ = ["LoadWarning", "check_shape", "check_nifti_complete", "slice_spacing_warning", "finish"]
+__all__ = ["LoadWarning", "check_shape", "check_nifti_header", "slice_spacing_warning", "finish"]
 
 #: relative spread of slice gaps above which the spacing is reported as uneven (ITK warns from
 #: 1e-4 on; 1e-3 keeps rounding in scanner positions quiet and still flags a 0.1 % deviation)
@@ -69,12 +70,15 @@ def nifti_head(path: Path) -> tuple[bytes, str]:
     return head, "<" if struct.unpack("<i", head[:4])[0] in (348, 540) else ">"
 
 
-def check_nifti_complete(path: Path) -> None:
-    """Raise when a NIfTI file holds fewer bytes than its header describes.
+def check_nifti_header(path: Path) -> None:
+    """Raise when a NIfTI header's voxel size or data offset is invalid, or when the file holds
+    fewer bytes than the header describes.
 
-    ITK reads a truncated .nii or .nii.gz without complaint and fills the rest with zeros, so the
-    size is checked here: the header's ``vox_offset`` plus the voxel bytes against the file size,
-    or for gzip against the uncompressed size (see :func:`_gzip_size`).
+    ITK (through niftilib) reads a zero or NaN voxel size (pixdim) as 1 mm without a word, and
+    reads a truncated .nii or .nii.gz without complaint, filling the rest with zeros; so the
+    header is checked here: pixdim of the 3 spatial axes, ``vox_offset``, and ``vox_offset`` plus
+    the voxel bytes against the file size, or for gzip against the uncompressed size (see
+    :func:`_gzip_size`). A negative pixdim is a mirrored axis, which ITK folds into the direction.
     """
     opener = gzip.open if path.name.lower().endswith(".gz") else open
     try:
@@ -82,15 +86,25 @@ def check_nifti_complete(path: Path) -> None:
         if struct.unpack(endian + "i", head[:4])[0] == 348:
             dims = struct.unpack(endian + "8h", head[40:56])
             bitpix = struct.unpack(endian + "h", head[72:74])[0]
-            offset = int(struct.unpack(endian + "f", head[108:112])[0])
+            pixdim = struct.unpack(endian + "8f", head[76:108])
+            offset = struct.unpack(endian + "f", head[108:112])[0]
         else:
             dims = struct.unpack(endian + "8q", head[16:80])
             bitpix = struct.unpack(endian + "h", head[14:16])[0]
+            pixdim = struct.unpack(endian + "8d", head[104:168])
             offset = struct.unpack(endian + "q", head[168:176])[0]
     except (OSError, EOFError, struct.error):
         raise VolumeLoadError(path, "truncated or corrupt NIfTI file: its header cannot be read") from None
     ndim = max(1, min(int(dims[0]), 7))
-    expected = offset + int(np.prod([max(1, d) for d in dims[1 : ndim + 1]])) * bitpix // 8
+    spatial = pixdim[1 : min(ndim, 3) + 1]
+    if not all(math.isfinite(p) and p != 0 for p in spatial):
+        shown = ", ".join(f"{p:g}" for p in spatial)
+        raise VolumeLoadError(
+            path, f"invalid geometry: the voxel size (pixdim) is {shown}; it must be non-zero and finite"
+        )
+    if not (math.isfinite(offset) and offset >= 0):
+        raise VolumeLoadError(path, f"corrupt NIfTI header: the data offset (vox_offset) is {offset:g}")
+    expected = int(offset) + int(np.prod([max(1, d) for d in dims[1 : ndim + 1]])) * bitpix // 8
     actual = path.stat().st_size if opener is open else _gzip_size(path, expected)
     if actual < expected:
         raise VolumeLoadError(

@@ -16,7 +16,9 @@ import SimpleITK as sitk
 from ..errors import VolumeLoadError
 from ..volume import Volume
 from .budget import check_budget
-from .checks import check_nifti_complete, check_shape, nifti_head
+from .checks import check_nifti_header, check_shape, nifti_head
+from .geometry import checked_geometry
+from .headers import check_data_files, check_header_geometry
 from .image import (
     ProgressCallback,
     array_of,
@@ -112,6 +114,10 @@ def read_sitk_file(
     """Read ``path`` with SimpleITK's ImageFileReader after checking its header; a sheared
     voxel-to-world matrix is resampled onto a regular grid unless ``raw_grid``."""
     kind = format_of(path)
+    check_data_files(path, kind)
+    check_header_geometry(path, kind)
+    if kind == "NIfTI":
+        check_nifti_header(path)
     reader = sitk.ImageFileReader()
     reader.SetFileName(str(path))
     reader.SetImageIO(_IMAGE_IO.get(kind, ""))
@@ -122,6 +128,8 @@ def read_sitk_file(
         reason = itk_reason(exc)
         if "Unable to determine ImageIO" in reason:
             raise VolumeLoadError(path, "not a volume file fcvr can read (NRRD, NIfTI, MetaImage, VTK .vti or DICOM)") from None
+        if "orthonormal" in reason:  # NIfTI: neither the sform nor the qform is usable
+            raise VolumeLoadError(path, f"invalid geometry: its orientation is not usable: {reason}") from None
         raise VolumeLoadError(path, f"truncated or corrupt {kind or 'image'} file: {reason}") from None
     size = list(reader.GetSize())
     if len(size) > 4:
@@ -136,15 +144,25 @@ def read_sitk_file(
         reader.SetExtractSize([*size[:3], 0])  # a size of 0 drops the 4th axis
         size = size[:3]
     check_shape(path, size, reader.GetNumberOfComponents())
+    ndim = reader.GetDimension()
+    spacing, origin, direction = checked_geometry(
+        path,
+        reader.GetSpacing()[:3],
+        reader.GetOrigin()[:3],
+        np.reshape(reader.GetDirection(), (ndim, ndim))[:3, :3],
+        kind,
+        sheared=True,
+    )
     check_budget(path, tuple(size), bytes_per_voxel(reader.GetPixelID(), reader.GetNumberOfComponents()), budget)
-    if kind == "NIfTI":
-        check_nifti_complete(path)
     attach_progress(reader, progress, size[2], "read")
     try:
         with quiet_itk(), quiet_native_stderr():
             image = reader.Execute()
     except RuntimeError as exc:
         raise VolumeLoadError(path, f"truncated or corrupt {kind or 'image'} file: {itk_reason(exc)}") from None
+    image.SetSpacing(spacing)
+    image.SetOrigin(origin)
+    image.SetDirection(direction.ravel().tolist())
     metadata = {"format": kind or reader.GetImageIO(), "files": 1}
     placed = _place_sheared(path, kind, image, budget, messages, raw_grid)
     if placed is None:

@@ -1,4 +1,8 @@
-"""VTK XML image data (.vti) through ``vtkXMLImageDataReader``, keeping its direction matrix."""
+"""VTK XML image data (.vti) through ``vtkXMLImageDataReader``, keeping its direction matrix.
+
+VTK only reads a file whose XML :func:`~fcvr_vtk.io.headers.vti_image_attributes` has checked:
+its XML parser crashes the process on deeply nested elements.
+"""
 
 from __future__ import annotations
 
@@ -10,6 +14,8 @@ from ..errors import VolumeLoadError
 from ..volume import Volume
 from .budget import check_budget
 from .checks import check_shape
+from .geometry import checked_geometry
+from .headers import vti_image_attributes
 from .image import ProgressCallback, quiet_native_stderr
 
 
@@ -33,6 +39,7 @@ def read_vti(path: Path, *, budget: int, progress: ProgressCallback | None) -> V
     from vtkmodules.vtkCommonDataModel import vtkDataObject, vtkDataSetAttributes
     from vtkmodules.vtkCommonExecutionModel import vtkStreamingDemandDrivenPipeline
 
+    vti_image_attributes(path)
     reader, errors = _reader(path)
     with quiet_native_stderr():
         reader.UpdateInformation()
@@ -69,10 +76,13 @@ def read_vti(path: Path, *, budget: int, progress: ProgressCallback | None) -> V
     array = numpy_support.vtk_to_numpy(scalars).reshape(size[2], size[1], size[0])
     m = image.GetDirectionMatrix()
     direction = np.array([[m.GetElement(r, c) for c in range(3)] for r in range(3)])
+    spacing = np.asarray(image.GetSpacing())
+    first = np.asarray(image.GetOrigin()) + direction @ (spacing * extent[::2])  # voxel (0, 0, 0)
+    spacing, origin, direction = checked_geometry(path, spacing, first, direction, "VTK XML image")
     return Volume(
         array,
-        spacing=image.GetSpacing(),
-        origin=np.asarray(image.GetOrigin()) + direction @ (np.asarray(image.GetSpacing()) * extent[::2]),
+        spacing=spacing,
+        origin=origin,
         direction=direction,
         metadata={"format": "VTK XML image", "files": 1, "array_name": name},
     )
