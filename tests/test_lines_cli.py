@@ -44,7 +44,7 @@ def test_fcvr_lines_reports_an_empty_isovalue_and_bad_output(tmp_path, capsys):
     )
     assert "outside the data range" in capsys.readouterr().out
     assert main(["lines", "--sample", "ct-abdomen", "-o", str(tmp_path / "a.png")]) == 2
-    assert "must be a .vtp" in capsys.readouterr().err
+    assert "give -o a name ending in .vtp" in capsys.readouterr().err
 
 
 def test_scene_line_thresholds_default_to_the_extractor_defaults():

@@ -7,6 +7,7 @@ import importlib
 import logging
 import os
 import sys
+import traceback
 from collections.abc import Sequence
 
 from .. import __version__
@@ -62,9 +63,28 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"fcvr {args.command}: interrupted", file=sys.stderr)
         return 130
     except BrokenPipeError:  # e.g. `fcvr info ... | head`: the reader left, nothing to say
-        # keep Python from raising again while flushing stdout at exit
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        _drop_stdout()
         return 141
+    except OSError as exc:  # e.g. `fcvr info > /dev/full`: writing the output failed
+        _drop_stdout()
+        where = exc.filename or "cannot write the output"
+        print(f"fcvr {args.command}: error: {where}: {exc.strerror or exc}", file=sys.stderr)
+        return 1
+    except Exception as exc:  # a bug: still one line; -v shows where
+        if args.verbose:
+            traceback.print_exc()
+        first = (str(exc).splitlines() or [""])[0]
+        print(
+            f"fcvr {args.command}: internal error: {type(exc).__name__}: {first}"
+            + ("" if args.verbose else " (run with -v for the traceback)"),
+            file=sys.stderr,
+        )
+        return 1
+
+
+def _drop_stdout() -> None:
+    """Point stdout at the null device, so that Python's flush at exit does not fail again."""
+    os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -10,16 +10,19 @@ seconds of the view-independent and view-dependent stages.
 from __future__ import annotations
 
 import argparse
+import errno
 import json
+import os
 from pathlib import Path
 
-from ..errors import FcvrError
 from ..lines import KINDS, MODES, LineExtractor
 from ..lines.compare import pieces
 from ..lines.extract import MIN_ANGLE_DEG, MIN_STRENGTH
 from ..initial_scene import initial_scene
 from ..scene import Focus, Lines, SceneCamera
-from .source import add_source_arguments, load_source
+from .output import check_output, write_output
+from .report import add_report_arguments, input_record
+from .source import add_source_arguments, load_source, source_path
 from .values import number, scene_value
 
 
@@ -81,7 +84,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
         help="worker threads (default: all CPUs)",
     )
     p.add_argument("-o", "--output", type=Path, required=True, metavar="OUT.vtp")
-    p.add_argument("--report", type=Path, metavar="OUT.json", help="write counts, lengths, timings")
+    add_report_arguments(p, "counts, lengths, timings")
     return p
 
 
@@ -116,9 +119,24 @@ def summary(lines, extractor: LineExtractor, kinds) -> dict:
     return report
 
 
+def write_vtp(lines, path: Path) -> None:
+    """Write polylines as VTK XML PolyData; ``OSError`` when VTK's writer fails (it only logs)."""
+    from vtkmodules.vtkCommonMisc import vtkErrorCode
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+
+    writer = vtkXMLPolyDataWriter()
+    writer.AddObserver("ErrorEvent", lambda *_: None)  # reported below instead of printed
+    writer.SetFileName(str(path))
+    writer.SetInputData(lines)
+    if not writer.Write() or writer.GetErrorCode():
+        if writer.GetErrorCode() == vtkErrorCode.OutOfDiskSpaceError:
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        raise OSError(errno.EIO, f"VTK's writer failed ({vtkErrorCode.GetStringFromErrorCode(writer.GetErrorCode())})")
+
+
 def run(args: argparse.Namespace) -> int:
-    if args.output.suffix.lower() != ".vtp":
-        raise FcvrError(f"the output must be a .vtp file, got {args.output}")
+    check_output(args.output, (".vtp",))
+    check_output(args.report, flag="--report")
     volume = load_source(args, "lines")
     iso = _iso(args, volume)
     camera = SceneCamera(
@@ -130,10 +148,12 @@ def run(args: argparse.Namespace) -> int:
     )
     if extractor.surface.empty_reason:
         print(f"fcvr lines: warning: no lines: {extractor.surface.empty_reason}")
-    args.output.parent.mkdir(parents=True, exist_ok=True)
-    lines.save(str(args.output))
+    write_output(args.output, lambda p: write_vtp(lines, p))
     report = summary(lines, extractor, args.kinds)
     report.update(iso=iso, camera=camera.to_dict(), mode=args.mode, threads=extractor.threads)
+    report["input"] = input_record(volume, source_path(args), args.report_paths)
+    if args.report_paths:
+        report["output"] = str(args.output)
     counts = ", ".join(
         f"{k}: {v['polylines']} polylines, {v['length_mm']:.0f} mm"
         for k, v in report["kinds"].items()
@@ -143,6 +163,6 @@ def run(args: argparse.Namespace) -> int:
         f"view-dependent {report['view_dependent_s'] * 1000:.1f} ms)"
     )
     if args.report is not None:
-        args.report.parent.mkdir(parents=True, exist_ok=True)
-        args.report.write_text(json.dumps(report, indent=1) + "\n", encoding="utf-8")
+        text = json.dumps(report, indent=1) + "\n"
+        write_output(args.report, lambda p: p.write_text(text, encoding="utf-8"))
     return 0

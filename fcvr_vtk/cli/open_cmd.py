@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from ..samples import default_sample
-from .output import write_output
+from .output import check_output, write_output
 from .source import add_source_arguments, load_source
 
 FALLBACK_SIZE = (768, 768)
@@ -36,10 +36,12 @@ def run(args: argparse.Namespace) -> int:
 
     if args.path is None and not args.sample:
         args.sample = default_sample().name
+    out = args.png or Path(f"fcvr-{args.sample or 'scan'}.png")
+    if not has_display():
+        check_output(out, (".png",), "--png")
     volume = load_source(args, "open")
     scene = initial_scene(volume, preset=args.preset, sample=args.sample)
     if not has_display():
-        out = args.png or Path(f"fcvr-{args.sample or 'scan'}.png")
         result = render_image(volume, scene, size=FALLBACK_SIZE)
         write_output(out, result.save)
         print(f"fcvr open: no display available; rendered the scan to {out.resolve()} instead")

@@ -14,7 +14,8 @@ from ..errors import FcvrError
 from ..initial_scene import initial_scene
 from ..scene import SHADING_MODELS, Focus, Sampling, Scene, SceneCamera
 from .lighting_args import add_lighting_arguments, apply_lighting
-from .output import write_output
+from .output import check_output, write_output
+from .report import add_report_arguments, input_record
 from .source import add_source_arguments, load_source, source_path
 from .values import scene_value
 
@@ -78,17 +79,14 @@ def add_parser(sub) -> argparse.ArgumentParser:
     add_lighting_arguments(p)
     p.add_argument("--scene", type=Path, metavar="FILE", help="a scene JSON file to start from")
     p.add_argument("-o", "--output", type=Path, required=True, metavar="OUT.png")
-    p.add_argument("--report", type=Path, metavar="OUT.json", help="write parameters and timings")
+    add_report_arguments(p, "parameters and timings")
     return p
 
 
-def _scene(args: argparse.Namespace, volume) -> Scene:
-    """The scene file, else the scan's initial scene (as ``fcvr open`` picks it), then flags."""
-    if args.scene is not None:
-        try:
-            scene = Scene.from_json(args.scene.read_text(encoding="utf-8"))
-        except OSError as exc:
-            raise FcvrError(f"cannot read the scene file {args.scene}: {exc.strerror}") from None
+def _scene(args: argparse.Namespace, volume, scene: Scene | None) -> Scene:
+    """The scene file's ``scene``, else the scan's initial scene (as ``fcvr open`` picks it),
+    then flags."""
+    if scene is not None:
         if args.preset is not None:
             scene.update_from(initial_scene(volume, args.preset), keep_camera=True)
     else:
@@ -154,13 +152,8 @@ def _check_output(args: argparse.Namespace) -> tuple[int, int]:
     width, height = args.size
     if not (16 <= width <= 8192 and 16 <= height <= 8192):
         raise FcvrError(f"--size must be between 16 and 8192 pixels, got {width} {height}")
-    if args.output.suffix.lower() != ".png":
-        raise FcvrError(
-            f"fcvr render writes PNG images: give -o a name ending in .png, got {args.output}"
-        )
-    for path in (args.output, args.report):
-        if path is not None and not path.parent.is_dir():
-            raise FcvrError(f"cannot write {path}: there is no folder {path.parent}")
+    check_output(args.output, (".png",))
+    check_output(args.report, flag="--report")
     if args.diagnostics is not None and not args.diagnostics.is_dir():
         raise FcvrError(f"--diagnostics {args.diagnostics}: there is no such folder")
     return width, height
@@ -177,8 +170,9 @@ def run(args: argparse.Namespace) -> int:
 
     width, height = _check_output(args)
     path = source_path(args)
+    from_file = None if args.scene is None else Scene.from_file(args.scene)  # before the load
     volume = load_source(args, "render")
-    scene = _scene(args, volume)
+    scene = _scene(args, volume, from_file)
     adaptive = None
     with OffscreenRenderer(volume, scene, (width, height)) as renderer:
         renderer.set_lines(_lines(volume, scene))
@@ -210,8 +204,7 @@ def run(args: argparse.Namespace) -> int:
             _write(args.diagnostics / f"{name}.png", lambda p, im=image: write_png(p, im))
     if args.report is not None:
         report = {
-            "input": str(path),
-            "output": str(args.output),
+            "input": input_record(volume, path, args.report_paths),
             "size": [width, height],
             "volume": {
                 "dimensions": list(volume.dimensions),
@@ -234,6 +227,8 @@ def run(args: argparse.Namespace) -> int:
                 "rmse_vs_uniform": adaptive.rmse,
                 "important_pct": 100.0 * float(adaptive.importance.mean()),
             }
+        if args.report_paths:
+            report["output"] = str(args.output)
         text = json.dumps(report, indent=1) + "\n"
         _write(args.report, lambda p: p.write_text(text, encoding="utf-8"))
     return 0
