@@ -28,7 +28,19 @@ class MemoryBudgetError(VolumeLoadError):
 
 
 class SceneError(FcvrError, ValueError):
-    """A scene value is out of range or of the wrong kind."""
+    """A scene value is out of range or of the wrong kind.
+
+    The message quotes the value it refuses, which may come from a hostile file: it is kept to
+    one line of at most :attr:`MAX_MESSAGE` characters.
+    """
+
+    MAX_MESSAGE = 300
+
+    def __init__(self, message: str) -> None:
+        message = " ".join(message.split("\n"))
+        if len(message) > self.MAX_MESSAGE:
+            message = message[: self.MAX_MESSAGE - 5] + " ..."
+        super().__init__(message)
 
 
 class ParameterError(FcvrError, ValueError):

@@ -31,21 +31,28 @@ JSON
 (:data:`SCENE_VERSION`); unknown keys and newer versions are refused with a clear message. Older
 versions are migrated step by step (:data:`_MIGRATIONS`): version 1 kept the light in
 ``focus.light_direction``, version 2 moved it to ``lighting.direction``.
+``Scene.from_file(path)`` reads a scene file defensively (:mod:`fcvr_vtk.json_file`: a regular
+file of at most :data:`MAX_SCENE_BYTES`, UTF-8, bounded numbers and nesting); a transfer function
+holds at most :data:`MAX_POINTS` points.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import json
 import math
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any, ClassVar
 
 from .camera import Camera
-from .errors import SceneError
+from .errors import FcvrError, SceneError
+from .json_file import parse_json, read_json_file
 
 __all__ = [
     "SCENE_VERSION",
+    "MAX_POINTS",
     "SHADING_MODELS",
     "GRADIENT_ESTIMATORS",
     "REFINEMENT_METHODS",
@@ -66,6 +73,10 @@ __all__ = [
 ]
 
 SCENE_VERSION = 2
+#: most points of one transfer function (colour, opacity, gradient opacity)
+MAX_POINTS = 4096
+#: largest scene file read (a scene with every list at MAX_POINTS fits well within it)
+MAX_SCENE_BYTES = 4 << 20
 SHADING_MODELS = ("phong", "tone", "cel")
 GRADIENT_ESTIMATORS = ("central", "sobel")
 REFINEMENT_METHODS = ("secant", "bisection")
@@ -161,9 +172,11 @@ def _points(width: int, lo: float = 0.0, hi: float = 1.0, what: str = ""):
 
     def check(path: str, value: Any) -> tuple:
         try:
-            rows = [tuple(p) for p in value]
+            rows = [tuple(p) for p in itertools.islice(value, MAX_POINTS + 1)]
         except TypeError:
             raise SceneError(f"{path} must be a list of {what} points, got {value!r}") from None
+        if len(rows) > MAX_POINTS:
+            raise SceneError(f"{path} holds more than {MAX_POINTS} points")
         out = []
         for i, row in enumerate(rows):
             if len(row) != width:
@@ -748,12 +761,22 @@ class Scene:
         return json.dumps(self.to_dict(), indent=indent)
 
     @classmethod
-    def from_json(cls, text: str) -> Scene:
+    def from_json(cls, text: str | bytes) -> Scene:
         try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
+            data = parse_json(text)
+        except FcvrError as exc:
             raise SceneError(f"a scene file must be JSON: {exc}") from None
         return cls.from_dict(data)
+
+    @classmethod
+    def from_file(cls, path: str | Path) -> Scene:
+        """The scene in a JSON file, read defensively (see the module docstring); a
+        :class:`~fcvr_vtk.errors.FcvrError` naming the file says what is wrong."""
+        data = read_json_file(path, MAX_SCENE_BYTES)
+        try:
+            return cls.from_dict(data)
+        except SceneError as exc:
+            raise SceneError(f"{path}: {exc}") from None
 
     def copy(self) -> Scene:
         """An independent copy with no observers."""
