@@ -25,6 +25,7 @@ from .dicom_header import DicomHeader, read_header
 from .dicom_objects import rank
 from .files import format_of
 from .image import ProgressCallback, quiet_itk, quiet_native_stderr
+from .walk import files_below
 
 __all__ = ["SeriesInfo", "UnreadableFile", "DicomScan", "scan_dicom", "series_of_file"]
 
@@ -240,14 +241,14 @@ def scan_dicom(folder: str | Path, *, progress: ProgressCallback | None = None) 
     if not folder.is_dir():
         raise VolumeLoadError(folder, "not a folder" if folder.exists() else "no such folder")
     by_dir: dict[Path, list[Path]] = {}
-    for p in sorted(folder.rglob("*")):
-        if p.is_file():
-            by_dir.setdefault(p.parent, []).append(p)
+    found, unlisted = files_below(folder)
+    for p in found:
+        by_dir.setdefault(p.parent, []).append(p)
     total = sum(len(v) for v in by_dir.values())
     done = 0
     series: list[SeriesInfo] = []
     headers: list[DicomHeader] = []
-    unreadable: list[UnreadableFile] = []
+    unreadable = [UnreadableFile(p, reason) for p, reason in unlisted]
     reader = sitk.ImageFileReader()
     for directory, files in by_dir.items():
         listed = _gdcm_first_series(directory)
