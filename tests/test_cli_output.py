@@ -125,3 +125,15 @@ def test_reports_name_the_input_by_content_not_path(tmp_path, capsys, patient_sc
     data = json.loads(report.read_text())
     assert data["input"]["path"] == str(patient_scan) and data["output"] == str(out)
     capsys.readouterr()
+
+
+def test_an_unexpected_exception_is_still_one_line(capsys, monkeypatch):
+    def broken(args):
+        raise ValueError("first line\nsecond line")
+
+    monkeypatch.setattr("fcvr_vtk.cli.samples_cmd.run", broken)
+    monkeypatch.setattr("fcvr_vtk.cli.COMMANDS", {"samples": "samples_cmd"})
+    assert main(["samples"]) == 1
+    assert capsys.readouterr().err == (
+        "fcvr samples: internal error: ValueError: first line (run with -v for the traceback)\n"
+    )
