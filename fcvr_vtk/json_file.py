@@ -3,7 +3,7 @@
 Only a regular file is read (a FIFO would block, ``/dev/zero`` never ends), at most ``limit``
 bytes; the text must be UTF-8 (a byte-order mark is skipped); integers have at most
 :data:`MAX_INT_DIGITS` digits (Python refuses 4300 and takes quadratic time below); nesting
-deeper than Python's parser can follow is refused. Each problem is one
+deeper than :data:`MAX_DEPTH` is refused. Each problem is one
 :class:`~fcvr_vtk.errors.FcvrError` line naming the file.
 """
 
@@ -22,6 +22,10 @@ __all__ = ["read_json_file", "parse_json"]
 
 #: longest integer accepted (a 64-bit integer has 20 digits)
 MAX_INT_DIGITS = 20
+
+#: deepest nesting of arrays and objects accepted (a scene nests 4 deep); deeper values would
+#: exhaust the recursion of whatever walks them next (``repr``, validation)
+MAX_DEPTH = 64
 
 _UTF16_32 = {
     codecs.BOM_UTF32_LE: "UTF-32", codecs.BOM_UTF32_BE: "UTF-32",
@@ -69,11 +73,24 @@ def parse_json(data: bytes | str) -> Any:
                 "(save it as UTF-8)"
             ) from None
     try:
-        return json.loads(data, parse_int=_integer)
+        value = json.loads(data, parse_int=_integer)
     except json.JSONDecodeError as exc:
         raise FcvrError(f"not valid JSON: {exc}") from None
     except RecursionError:
-        raise FcvrError("not usable JSON: nested deeper than it can be read") from None
+        raise FcvrError(f"not usable JSON: nested deeper than {MAX_DEPTH} levels") from None
+    _check_depth(value)
+    return value
+
+
+def _check_depth(value: Any) -> None:
+    """Refuse nesting deeper than :data:`MAX_DEPTH` (walked with a stack, not recursion)."""
+    stack = [(value, 1)]
+    while stack:
+        item, depth = stack.pop()
+        if isinstance(item, (dict, list)):
+            if depth > MAX_DEPTH:
+                raise FcvrError(f"not usable JSON: nested deeper than {MAX_DEPTH} levels")
+            stack.extend((child, depth + 1) for child in (item.values() if isinstance(item, dict) else item))
 
 
 def read_json_file(path: str | Path, limit: int) -> Any:
