@@ -79,7 +79,6 @@ def _vti(tmp_path: Path, name: str, spacing=(1, 1, 1), direction=np.eye(3), orig
     return tmp_path / name
 
 
-SHEAR = [[1, 0.3, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]]
 CASES = {
     "nifti NaN sform": (
         lambda t: _nifti(t, "a.nii", sform=[[np.nan, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]]),
@@ -137,11 +136,6 @@ CASES = {
     "vti zero direction": (
         lambda t: _vti(t, "a.vti", direction=np.zeros((3, 3))),
         "invalid geometry: the direction matrix (Direction) gives axis i, j, k no direction",
-    ),
-    "vti sheared": (
-        lambda t: _vti(t, "a.vti", direction=np.array(SHEAR)[:, :3]),
-        "sheared grid: the i and j axes of the direction matrix (Direction) meet at 73.30° instead "
-        "of 90°; fcvr resamples sheared NRRD, NIfTI, MetaImage and DICOM grids, not this format's",
     ),
     "vti NaN origin": (
         lambda t: _vti(t, "a.vti", origin=(np.nan, 0, 0)),
@@ -260,3 +254,43 @@ def test_a_missing_data_file_in_a_list_is_named(tmp_path):
     path = _nrrd(tmp_path, "a.nhdr", "data file: s%d.raw 0 1 1 2\n", data=b"")
     with pytest.raises(VolumeLoadError, match="its header names, s1.raw, is missing"):
         load(path)
+
+
+def test_a_sheared_vti_is_resampled_like_the_other_formats(tmp_path):
+    """A linear field of world position, stored on a sheared .vti grid (j axis tilted 16.7°
+    towards i), resampled: linear interpolation reproduces it exactly at every inside voxel."""
+    from vtkmodules.util import numpy_support
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+    from vtkmodules.vtkIOXML import vtkXMLImageDataWriter
+
+    spacing, origin = np.array([1.0, 1.5, 2.0]), np.array([3.0, -4.0, 5.0])
+    direction = np.array([[1.0, 0.3, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+    direction /= np.linalg.norm(direction, axis=0)
+    nx, ny, nz = 20, 16, 12
+    k, j, i = np.mgrid[:nz, :ny, :nx]
+    world = origin + (np.stack([i, j, k], -1) * spacing) @ direction.T
+    field = lambda w: w[..., 0] + 2 * w[..., 1] + 3 * w[..., 2]  # noqa: E731
+    image = vtkImageData()
+    image.SetDimensions(nx, ny, nz)
+    image.SetSpacing(*spacing)
+    image.SetOrigin(*origin)
+    image.SetDirectionMatrix(*direction.ravel())
+    scalars = numpy_support.numpy_to_vtk(field(world).astype(np.float32).ravel(), deep=True)
+    scalars.SetName("f")
+    image.GetPointData().SetScalars(scalars)
+    writer = vtkXMLImageDataWriter()
+    writer.SetFileName(str(tmp_path / "sheared.vti"))
+    writer.SetInputData(image)
+    writer.Write()
+    with pytest.warns(UserWarning, match="sheared grid: the Direction matrix's axes show a 16.7° shear"):
+        volume = load(tmp_path / "sheared.vti")
+    assert volume.metadata["grid"]["resampled"] and np.allclose(volume.direction.T @ volume.direction, np.eye(3))
+    k, j, i = np.mgrid[: volume.array.shape[0], : volume.array.shape[1], : volume.array.shape[2]]
+    out_world = volume.index_to_world(np.stack([i, j, k], -1).reshape(-1, 3))
+    source = (out_world - origin) @ np.linalg.inv(direction * spacing).T  # (i, j, k) in the file
+    inside = np.all((source >= 1) & (source <= np.array([nx, ny, nz]) - 2), axis=1)
+    assert inside.mean() > 0.4
+    np.testing.assert_allclose(volume.array.ravel()[inside], field(out_world)[inside], atol=2e-3)
+    with pytest.warns(UserWarning, match="kept the file's grid as asked"):
+        raw = load(tmp_path / "sheared.vti", raw_grid=True)
+    assert raw.dimensions == (nx, ny, nz) and not raw.metadata["grid"]["resampled"]

@@ -101,7 +101,7 @@ def load(
     elif series is not None:
         raise VolumeLoadError(path, "series= selects a series in a DICOM folder; this is a file")
     elif format_of(path) == "VTK XML image":
-        volume = read_vti(path, budget=budget, progress=progress)
+        volume = read_vti(path, budget=budget, progress=progress, messages=messages, raw_grid=raw_grid)
     elif format_of(path):
         volume = read_sitk_file(path, budget=budget, progress=progress, messages=messages, raw_grid=raw_grid)
     else:

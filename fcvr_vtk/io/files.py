@@ -29,7 +29,7 @@ from .image import (
     quiet_native_stderr,
     volume_from_image,
 )
-from .regular_grid import RegularGrid, SliceGrid, measure, place
+from .regular_grid import RegularGrid, place_affine
 
 #: suffix -> format name for the metadata (anything else is left to ITK to recognise)
 FORMATS = {
@@ -97,14 +97,9 @@ def _place_sheared(
     """The voxels on a regular grid when the file's voxel-to-world matrix is sheared; None when
     it is not (or not a usable matrix at all, which :class:`Volume` refuses)."""
     matrix, origin, source = _voxel_to_world(path, kind, image)
-    if not np.isfinite(matrix).all() or np.linalg.cond(matrix) > 1e8:
-        return None
-    grid = SliceGrid.affine(matrix, origin, image.GetSize())
-    if not measure(grid).sheared:
-        return None
-    return place(
-        array_of(image), grid, raw_grid=raw_grid, budget=budget, where=path, messages=messages,
-        shear_source=source,
+    return place_affine(
+        array_of(image), matrix, origin, raw_grid=raw_grid, budget=budget, where=path,
+        messages=messages, shear_source=source,
     )
 
 
@@ -151,7 +146,6 @@ def read_sitk_file(
         reader.GetOrigin()[:3],
         np.reshape(reader.GetDirection(), (ndim, ndim))[:3, :3],
         kind,
-        sheared=True,
     )
     check_budget(path, tuple(size), bytes_per_voxel(reader.GetPixelID(), reader.GetNumberOfComponents()), budget)
     attach_progress(reader, progress, size[2], "read")

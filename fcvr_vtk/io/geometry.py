@@ -7,9 +7,9 @@ what describes a valid grid in another way is rewritten exactly.
   positive (every voxel keeps its world position);
 - a direction column that is not of unit length (VTK image data may scale its directions): its
   length moves into the spacing;
-- axes that are not perpendicular (a sheared grid, e.g. gantry tilt): passed on to be resampled
-  (:mod:`fcvr_vtk.io.regular_grid`) where the reader does that, else refused, naming the angle;
-  axes that are (nearly) parallel place nothing and are refused.
+- axes that are not perpendicular (a sheared grid, e.g. gantry tilt): returned as they are, for
+  the reader to resample (:func:`fcvr_vtk.io.regular_grid.place_affine`); axes that are (nearly)
+  parallel place nothing and are refused.
 """
 
 from __future__ import annotations
@@ -22,9 +22,6 @@ import numpy as np
 from ..errors import VolumeLoadError
 
 __all__ = ["GEOMETRY_FIELDS", "checked_geometry"]
-
-#: tolerance on ``D^T D = I`` (the same as :class:`~fcvr_vtk.Volume`'s)
-ORTHONORMAL_TOLERANCE = 1e-3
 
 #: format -> the header fields that hold (spacing, origin, direction), named in messages
 GEOMETRY_FIELDS = {
@@ -47,14 +44,12 @@ def checked_geometry(
     origin: Sequence[float],
     direction: Sequence[float] | np.ndarray,
     kind: str = "",
-    *,
-    sheared: bool = False,
 ) -> tuple[tuple[float, ...], tuple[float, ...], np.ndarray]:
     """``(spacing, origin, direction)`` of a valid grid describing the same voxel positions, or
     :class:`VolumeLoadError` naming the bad header field of format ``kind`` (a key of
     :data:`GEOMETRY_FIELDS`). ``direction`` is 3x3 (or its 9 values, row-major); its columns are
-    the directions of the i, j, k axes. With ``sheared`` a sheared direction (unit columns that
-    are not perpendicular) is returned for the caller to resample; without, it is refused."""
+    the directions of the i, j, k axes; the returned one has unit columns, perpendicular or
+    not."""
     names = GEOMETRY_FIELDS.get(kind, ("spacing", "origin", "direction"))
     s = np.asarray(spacing, float).reshape(3)
     o = np.asarray(origin, float).reshape(3)
@@ -85,16 +80,5 @@ def checked_geometry(
         raise VolumeLoadError(
             path,
             f"invalid geometry: the direction matrix ({names[2]}) has parallel axes: {_shown(d)}",
-        )
-    gram = d.T @ d
-    if not sheared and not np.allclose(gram, np.eye(3), atol=ORTHONORMAL_TOLERANCE):
-        off = np.abs(gram - np.eye(3))
-        a, b = np.unravel_index(int(np.argmax(off)), off.shape)
-        angle = float(np.degrees(np.arccos(np.clip(gram[a, b], -1.0, 1.0))))
-        raise VolumeLoadError(
-            path,
-            f"sheared grid: the {_AXES[a]} and {_AXES[b]} axes of the direction matrix "
-            f"({names[2]}) meet at {angle:.2f}° instead of 90°; fcvr resamples sheared NRRD, "
-            "NIfTI, MetaImage and DICOM grids, not this format's",
         )
     return tuple(float(v) for v in s), tuple(float(v) for v in o), d

@@ -35,7 +35,10 @@ import SimpleITK as sitk
 from .budget import check_budget
 from .checks import slice_spacing_warning
 
-__all__ = ["SHEAR_TOLERANCE", "UNEVEN_TOLERANCE", "SliceGrid", "GridShape", "RegularGrid", "measure", "place"]
+__all__ = [
+    "SHEAR_TOLERANCE", "UNEVEN_TOLERANCE", "SliceGrid", "GridShape", "RegularGrid", "measure", "place",
+    "place_affine",
+]
 
 #: shear is resampled when it displaces a voxel by more than this share of the finest in-plane pixel
 SHEAR_TOLERANCE = 0.1
@@ -254,3 +257,30 @@ def place(
     if reasons:
         placed.metadata["irregular"] = reasons
     return placed
+
+
+def place_affine(
+    array: np.ndarray,
+    matrix: np.ndarray,
+    origin,
+    *,
+    raw_grid: bool,
+    budget: int,
+    where: Path,
+    messages: list[str],
+    shear_source: str,
+) -> RegularGrid | None:
+    """``array`` (``array[k, j, i]``) on the affine grid ``world = origin + matrix @ (i, j, k)``
+    (a file's voxel-to-world matrix) through :func:`place` when that grid is sheared; None when it
+    is not (or the matrix is not usable at all, which the loader's checks refuse)."""
+    matrix = np.asarray(matrix, float)
+    if not np.isfinite(matrix).all() or np.linalg.cond(matrix) > 1e8:
+        return None
+    nz, ny, nx = array.shape
+    grid = SliceGrid.affine(matrix, origin, (nx, ny, nz))
+    if not measure(grid).sheared:
+        return None
+    return place(
+        array, grid, raw_grid=raw_grid, budget=budget, where=where, messages=messages,
+        shear_source=shear_source,
+    )

@@ -1,7 +1,9 @@
 """VTK XML image data (.vti) through ``vtkXMLImageDataReader``, keeping its direction matrix.
 
 VTK only reads a file whose XML :func:`~fcvr_vtk.io.headers.vti_image_attributes` has checked:
-its XML parser crashes the process on deeply nested elements.
+its XML parser crashes the process on deeply nested elements. A sheared direction matrix is
+resampled onto a regular grid (:func:`~fcvr_vtk.io.regular_grid.place_affine`) unless
+``raw_grid``, as for the other formats.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from .checks import check_shape
 from .geometry import checked_geometry
 from .headers import vti_image_attributes
 from .image import ProgressCallback, quiet_native_stderr
+from .regular_grid import place_affine
 
 
 def _reader(path: Path):
@@ -32,7 +35,14 @@ def _reader(path: Path):
     return reader, errors
 
 
-def read_vti(path: Path, *, budget: int, progress: ProgressCallback | None) -> Volume:
+def read_vti(
+    path: Path,
+    *,
+    budget: int,
+    progress: ProgressCallback | None,
+    messages: list[str],
+    raw_grid: bool = False,
+) -> Volume:
     """Read the active point scalars of a .vti file (the first point array when none is active);
     the file's other arrays are not read."""
     from vtkmodules.util import numpy_support
@@ -79,10 +89,12 @@ def read_vti(path: Path, *, budget: int, progress: ProgressCallback | None) -> V
     spacing = np.asarray(image.GetSpacing())
     first = np.asarray(image.GetOrigin()) + direction @ (spacing * extent[::2])  # voxel (0, 0, 0)
     spacing, origin, direction = checked_geometry(path, spacing, first, direction, "VTK XML image")
-    return Volume(
-        array,
-        spacing=spacing,
-        origin=origin,
-        direction=direction,
-        metadata={"format": "VTK XML image", "files": 1, "array_name": name},
+    metadata = {"format": "VTK XML image", "files": 1, "array_name": name}
+    placed = place_affine(
+        array, direction * spacing, origin, raw_grid=raw_grid, budget=budget, where=path,
+        messages=messages, shear_source="the Direction matrix's axes",
     )
+    if placed is not None:
+        array, spacing, origin, direction = placed.array, placed.spacing, placed.origin, placed.direction
+        metadata["grid"] = placed.metadata
+    return Volume(array, spacing=spacing, origin=origin, direction=direction, metadata=metadata)
