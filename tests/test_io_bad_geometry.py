@@ -59,17 +59,19 @@ def _mha(tmp_path: Path, name: str, data_file: str = "LOCAL", **fields: str) -> 
     return path
 
 
-def _vti(tmp_path: Path, name: str, spacing=(1, 1, 1), direction=np.eye(3), origin=(0, 0, 0)) -> Path:
+def _vti(
+    tmp_path: Path, name: str, spacing=(1, 1, 1), direction=np.eye(3), origin=(0, 0, 0), array=ARRAY
+) -> Path:
     from vtkmodules.util import numpy_support
     from vtkmodules.vtkCommonDataModel import vtkImageData
     from vtkmodules.vtkIOXML import vtkXMLImageDataWriter
 
     image = vtkImageData()
-    image.SetDimensions(6, 5, 4)
+    image.SetDimensions(*array.shape[::-1])
     image.SetSpacing(*spacing)
     image.SetOrigin(*origin)
     image.SetDirectionMatrix(*np.asarray(direction, float).ravel())
-    scalars = numpy_support.numpy_to_vtk(ARRAY.ravel(), deep=True)
+    scalars = numpy_support.numpy_to_vtk(array.ravel(), deep=True)
     scalars.SetName("s")
     image.GetPointData().SetScalars(scalars)
     writer = vtkXMLImageDataWriter()
@@ -259,10 +261,6 @@ def test_a_missing_data_file_in_a_list_is_named(tmp_path):
 def test_a_sheared_vti_is_resampled_like_the_other_formats(tmp_path):
     """A linear field of world position, stored on a sheared .vti grid (j axis tilted 16.7°
     towards i), resampled: linear interpolation reproduces it exactly at every inside voxel."""
-    from vtkmodules.util import numpy_support
-    from vtkmodules.vtkCommonDataModel import vtkImageData
-    from vtkmodules.vtkIOXML import vtkXMLImageDataWriter
-
     spacing, origin = np.array([1.0, 1.5, 2.0]), np.array([3.0, -4.0, 5.0])
     direction = np.array([[1.0, 0.3, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
     direction /= np.linalg.norm(direction, axis=0)
@@ -270,20 +268,9 @@ def test_a_sheared_vti_is_resampled_like_the_other_formats(tmp_path):
     k, j, i = np.mgrid[:nz, :ny, :nx]
     world = origin + (np.stack([i, j, k], -1) * spacing) @ direction.T
     field = lambda w: w[..., 0] + 2 * w[..., 1] + 3 * w[..., 2]  # noqa: E731
-    image = vtkImageData()
-    image.SetDimensions(nx, ny, nz)
-    image.SetSpacing(*spacing)
-    image.SetOrigin(*origin)
-    image.SetDirectionMatrix(*direction.ravel())
-    scalars = numpy_support.numpy_to_vtk(field(world).astype(np.float32).ravel(), deep=True)
-    scalars.SetName("f")
-    image.GetPointData().SetScalars(scalars)
-    writer = vtkXMLImageDataWriter()
-    writer.SetFileName(str(tmp_path / "sheared.vti"))
-    writer.SetInputData(image)
-    writer.Write()
+    path = _vti(tmp_path, "sheared.vti", spacing, direction, origin, field(world).astype(np.float32))
     with pytest.warns(UserWarning, match="sheared grid: the Direction matrix's axes show a 16.7° shear"):
-        volume = load(tmp_path / "sheared.vti")
+        volume = load(path)
     assert volume.metadata["grid"]["resampled"] and np.allclose(volume.direction.T @ volume.direction, np.eye(3))
     k, j, i = np.mgrid[: volume.array.shape[0], : volume.array.shape[1], : volume.array.shape[2]]
     out_world = volume.index_to_world(np.stack([i, j, k], -1).reshape(-1, 3))
@@ -292,5 +279,5 @@ def test_a_sheared_vti_is_resampled_like_the_other_formats(tmp_path):
     assert inside.mean() > 0.4
     np.testing.assert_allclose(volume.array.ravel()[inside], field(out_world)[inside], atol=2e-3)
     with pytest.warns(UserWarning, match="kept the file's grid as asked"):
-        raw = load(tmp_path / "sheared.vti", raw_grid=True)
+        raw = load(path, raw_grid=True)
     assert raw.dimensions == (nx, ny, nz) and not raw.metadata["grid"]["resampled"]
