@@ -12,7 +12,9 @@ slider's hot path draws one frame per change, lines or not.
 The view-independent stage (isosurface and its derivatives, 0.2–0.7 s for a 256³ scan) depends
 only on the isovalue. It is built on a worker thread — numpy and VTK release the GIL, so the
 window stays responsive while an isovalue slider is dragged — and only for the latest
-isovalue asked for; per-view extraction (tens of ms) runs on the GUI thread.
+isovalue asked for; per-view extraction (tens of ms) runs on the GUI thread. The compiled
+kernels are compiled (or loaded from numba's on-disk cache) on a worker at start-up, and the
+builder waits for that, so the GUI thread never runs the compiler.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ import threading
 from PySide6 import QtCore
 
 from fcvr_vtk.lines import LineExtractor
+from fcvr_vtk.lines.jit import warm_up
 
 INTERACTIVE_INTERVAL_MS = 60
 #: scene paths whose change can change the lines (colour and width only restyle them)
@@ -56,6 +59,8 @@ class LineFollower(QtCore.QObject):
             self._style.AddObserver("EndInteractionEvent", self._on_end),
         ]
         self._unobserve = scene.observe(self._scene_changed)
+        # compile (or load from numba's cache) the line kernels before lines are asked for
+        threading.Thread(target=warm_up, name="fcvr-line-kernels", daemon=True).start()
 
     def attach(self, handle) -> None:
         """Hand lines to ``handle`` (from :func:`fcvr_vtk.add_focus_context`) from now on."""
@@ -113,6 +118,7 @@ class LineFollower(QtCore.QObject):
         extractor = LineExtractor(self.volume, self.scene.focus.iso)
 
         def work() -> None:
+            warm_up()  # the per-view kernels then never compile on the GUI thread
             extractor.surface  # noqa: B018 (the property builds and caches the stage)
             self._built.emit(extractor)
 

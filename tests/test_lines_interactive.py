@@ -28,15 +28,20 @@ def test_interactive_mode_misses_under_one_percent_of_the_length(extractor, step
 
 
 def test_interactive_mode_searches_near_the_previous_lines_farther_after_a_larger_turn(
-    extractor,
+    extractor, monkeypatch
 ):
+    from fcvr_vtk.lines import extract as extract_module
+
+    every = lambda surface, e, sp: (np.ones(surface.tiles.count, bool),) * 2  # noqa: E731
+    monkeypatch.setattr(extract_module, "cluster_visibility", every)  # the rings alone
     follow = extractor.clone()
     follow.extract(Camera(azimuth=30, elevation=20))
     surface = extractor.surface
 
     def searched(azimuth: float) -> np.ndarray:
         eye = eye_of(Camera(azimuth=azimuth, elevation=20), extractor.volume)
-        return follow._select(surface, eye, ("contours",), "interactive")["contours"]
+        tiles = follow._select(surface, eye, ("contours",), "interactive")["contours"]
+        return np.flatnonzero(tiles.take(surface.tiles.face_tile))
 
     small, large = searched(32), searched(42)
     assert 0 < len(small) < 0.8 * len(surface.faces) and len(large) > len(small)
@@ -59,7 +64,7 @@ def test_small_packets_on_many_threads_give_bitwise_the_same_lines(extractor, mo
 
     from fcvr_vtk.lines import extract as extract_module
 
-    monkeypatch.setattr(extract_module, "VIEW_PACKET", 512)
+    monkeypatch.setattr(extract_module, "VIEW_PACKET", 64)
     paths = []
     for threads in (1, 2, 5):
         follow = extractor.clone()
@@ -81,14 +86,12 @@ def test_a_search_of_only_the_line_faces_finds_the_full_mode_lines(extractor):
     """κ_r is needed beyond the faces searched: D_ŵ κ_r reads both triangles of a crossed edge."""
     from test_lines_robust import assert_same
 
-    from fcvr_vtk.lines.extract import MIN_ANGLE_DEG, MIN_STRENGTH, _polydata, _vertices_of
+    from fcvr_vtk.lines.extract import MIN_ANGLE_DEG, MIN_STRENGTH, _polydata, tiles_of
 
     full = extractor.clone()
     camera = Camera(azimuth=40, elevation=25)
     lines = full.extract(camera)
     surface, eye = full.surface, eye_of(camera, full.volume)
-    selected = {k: f for k, f in full._previous.items() if len(f)}
-    where = {k: _vertices_of(surface, f, k == "suggestive") for k, f in selected.items()}
-    nv, kr = full._vertex_functions(surface, eye, where, 1)
-    found = full._lines(surface, eye, selected, nv, kr, 1, MIN_ANGLE_DEG, MIN_STRENGTH)
+    selected = {k: tiles_of(surface, f) for k, f in full._previous.items() if len(f)}
+    found = full._lines(surface, eye, selected, 1, MIN_ANGLE_DEG, MIN_STRENGTH)
     assert_same(lines, _polydata(found))

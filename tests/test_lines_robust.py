@@ -110,8 +110,8 @@ def test_block_culling_never_changes_the_output(monkeypatch):
     ex = LineExtractor(torus_distance(64), 0.0)
     cameras = [Camera(azimuth=30, elevation=20), Camera(azimuth=80, elevation=-10, parallel=True)]
     culled = [ex.extract(c) for c in cameras]
-    every = lambda surface, eye: (np.ones(surface.n_blocks, bool),) * 2  # noqa: E731
-    monkeypatch.setattr(extract_module, "block_visibility", every)
+    every = lambda surface, e, sp: (np.ones(surface.tiles.count, bool),) * 2  # noqa: E731
+    monkeypatch.setattr(extract_module, "cluster_visibility", every)
     for camera, lines in zip(cameras, culled):
         assert_same(lines, ex.extract(camera))
 

@@ -19,11 +19,23 @@ import numpy as np
 from ..camera import ViewGeometry
 from ..volume import Volume
 
-__all__ = ["reference_lines"]
+__all__ = ["reference_lines", "smoothed"]
 
 #: the six tetrahedra of a cube sharing its main diagonal (corner 0 to corner 7); corner c has
 #: offset (c & 1, c >> 1 & 1, c >> 2 & 1) in (i, j, k)
 TETRAHEDRA = ((0, 1, 3, 7), (0, 3, 2, 7), (0, 2, 6, 7), (0, 6, 4, 7), (0, 4, 5, 7), (0, 5, 1, 7))
+
+
+def smoothed(volume: Volume, sigma: float) -> np.ndarray:
+    """The whole volume convolved with an isotropic Gaussian of ``sigma`` mm (scipy, cut at 3 σ,
+    edges repeated): the derivative scale the extractor uses, computed independently of it."""
+    from scipy.ndimage import gaussian_filter
+
+    array = volume.array.astype(np.float64)
+    if sigma <= 0:
+        return array
+    sigmas = [sigma / s for s in reversed(volume.spacing)]  # array axes are (k, j, i)
+    return gaussian_filter(array, sigmas, truncate=3.0, mode="nearest")
 
 
 def _field_derivatives(field: np.ndarray, volume: Volume):

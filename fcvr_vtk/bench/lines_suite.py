@@ -23,19 +23,11 @@ import numpy as np
 from ..camera import Camera, volume_view
 from ..lines import CONTOUR, KINDS, SUGGESTIVE, LineExtractor
 from ..lines.compare import missed_fraction
-from ..lines.extract import (
-    MIN_ANGLE_DEG,
-    MIN_STRENGTH,
-    VIEW_PACKET,
-    _polydata,
-    _vertices_of,
-)
-from ..lines.parallel import map_ordered, packets
-from ..lines.surface import smoothed
+from ..lines.extract import MIN_ANGLE_DEG, MIN_STRENGTH, _polydata, tiles_of
 from ..lines.tiles import RING_DEG, TILE
-from ..lines.view import Eye, dot, eye_of, view_vectors
+from ..lines.view import eye_of
 from ..volume import Volume
-from .lines_reference import reference_lines
+from .lines_reference import reference_lines, smoothed
 from .load_suite import shared_data
 from .result import Plot, Series, SuiteResult, Table
 
@@ -152,55 +144,6 @@ def _interleaved(run, rounds: int = 3) -> dict[int, tuple[float, float]]:
     return {t: (statistics.median(wall[t]), statistics.median(cpu[t])) for t in wall}
 
 
-def _elementwise(n: int) -> Callable[[int], None]:
-    """n·v and v at ``n`` random vertices, split into one packet per thread: the per-view
-    stage's kind of work (gathers and float32 arithmetic) at a chosen packet size."""
-    rng = np.random.default_rng(0)
-    points = rng.random((4 * n, 3), np.float32)
-    normals = rng.random((4 * n, 3), np.float32)
-    idx = np.sort(rng.integers(0, 4 * n, n))
-    eye = Eye(np.array([5.0, 5.0, 5.0]), np.array([-1.0, -1.0, -1.0]) / np.sqrt(3), False)
-    repeat = max(1, 2_000_000 // n)
-
-    def packet(span: tuple[int, int]) -> None:
-        ids = idx[span[0] : span[1]]
-        for _ in range(repeat):
-            dot(view_vectors(eye, np.take(points, ids, axis=0)), np.take(normals, ids, axis=0))
-
-    return lambda t: map_ordered(packet, packets(n, t, min_size=1, per_thread=1), t)
-
-
-def _granularity() -> Table:
-    rows = []
-    for n in (16384, 65536, 262144, 1048576, 4194304):
-        run = _elementwise(n)
-        run(2)
-        best = _interleaved(run, rounds=5)
-        rows.append(
-            {
-                "elements": n,
-                "1 thread ms": 1000 * best[1][0],
-                "2 threads ms": 1000 * best[2][0],
-                "speed-up": best[1][0] / best[2][0],
-                "CPU 2 threads / 1": best[2][1] / best[1][1],
-            }
-        )
-    return Table(
-        "Thread scaling of numpy work against packet size",
-        list(rows[0]),
-        rows,
-        note=(
-            "The same 2·10⁶ element-operations (view vectors and n·v at gathered vertices, "
-            "the per-view stage's work) in packets of `elements` elements, one packet per "
-            "thread, median of 5 alternated runs. numpy releases the GIL inside each call, but "
-            "a call on 10⁴–10⁵ elements lasts only 10–300 µs, and between calls each thread "
-            "needs the GIL back: there the threads mostly wait for each other. The per-view "
-            "stage's packets (10⁴–10⁵ faces or crossing points) are at the small end. The largest "
-            "packets show how much of the second core the machine's other users left free."
-        ),
-    )
-
-
 def _scaling(data) -> Table:
     rows = []
     for name, volume, iso in data:
@@ -235,9 +178,7 @@ def _scaling(data) -> Table:
         note=(
             f"Goal ≥ {GOAL_SCALING}× (the thesis gained 40–67 %, Table 3.1). Medians of runs "
             "alternating 1 and 2 threads (the machine is shared; CPU: process time). Per view: "
-            f"the {VIEWS} views of the path, per view; packets below {VIEW_PACKET} elements run "
-            "on one thread (see the next table), so surfaces of up to about that many faces "
-            "take the same time per view with 2 threads. Outputs are identical."
+            f"the {VIEWS} views of the path, per view. Outputs are identical."
         ),
     )
 
@@ -313,20 +254,21 @@ def _searched_share(ex: LineExtractor, camera: Camera) -> float:
     eye = eye_of(camera, ex.volume)
     near = ex._select(ex.surface, eye, KINDS, "interactive")
     every = ex._select(ex.surface, eye, KINDS, "full")
-    return sum(map(len, near.values())) / max(1, sum(map(len, every.values())))
+    faces = np.diff(ex.surface.tiles.start)
+    return sum(faces[m].sum() for m in near.values()) / max(
+        1, sum(faces[m].sum() for m in every.values())
+    )
 
 
 def _floor_s(ex: LineExtractor, camera: Camera) -> float:
-    """Seconds of a view of ``camera`` that searches only the faces its full-mode lines lie on
+    """Seconds of a view of ``camera`` that searches only the tiles its full-mode lines lie in
     (it finds exactly those lines): the cost no seeded search can go below without misses."""
     full = ex.clone()
     full.extract(camera)
     surface, eye = full.surface, eye_of(camera, full.volume)
-    selected = {k: f for k, f in full._previous.items() if len(f)}
     t0 = time.perf_counter()
-    where = {k: _vertices_of(surface, f, k == "suggestive") for k, f in selected.items()}
-    nv, kr = full._vertex_functions(surface, eye, where, full.threads)
-    _polydata(full._lines(surface, eye, selected, nv, kr, full.threads, *THRESHOLDS))
+    selected = {k: tiles_of(surface, f) for k, f in full._previous.items() if len(f)}
+    _polydata(full._lines(surface, eye, selected, full.threads, *THRESHOLDS))
     return time.perf_counter() - t0
 
 
@@ -356,7 +298,7 @@ def _reference(data) -> Table:
         t0 = time.perf_counter()
         ours = ex.extract(camera)
         ours_s = time.perf_counter() - t0
-        field = smoothed(volume, min(volume.spacing), 1)
+        field = smoothed(volume, min(volume.spacing))
         t0 = time.perf_counter()
         ref = _soup(
             reference_lines(
@@ -393,7 +335,6 @@ def run(quick: bool = False) -> SuiteResult:
     LineExtractor(torus_volume(16, 4.5, 2.0), 0.0).extract(Camera())  # warm up imports and VTK
     stages = _stages(data)
     scaling = _scaling(data)
-    granularity = _granularity()
     interactive, plot = _interactive(data)
     small = [d for d in data if np.prod(d[1].dimensions) <= 70**3]
     from ..io import load
@@ -408,5 +349,5 @@ def run(quick: bool = False) -> SuiteResult:
         if big
         else "Quick run"
     )
-    tables = [stages, scaling, granularity, interactive, reference]
+    tables = [stages, scaling, interactive, reference]
     return SuiteResult("lines", summary, tables, [plot])

@@ -1,4 +1,4 @@
-"""Zero crossings of a per-vertex scalar on triangles: oriented segments and their nodes.
+"""Compiled per-view kernels: zero crossings of n·v and κ_r on the isosurface's triangles.
 
 The contour generator is the zero set of φ = n·v, the suggestive contour generator that of
 φ = κ_r (DeCarlo et al. 2003, §3). Burns et al. (2005) interpolate these functions linearly over
@@ -6,97 +6,296 @@ the isosurface inside each cell; with φ known at the isosurface's vertices, lin
 along the mesh edges gives the crossing points, and each triangle whose vertices do not all share
 a sign holds one segment between two of them.
 
-A crossing point is identified by its mesh edge (an index into the surface's edge table), so the
-two triangles sharing an edge produce the same node and chaining is exact. Segments are oriented
-with φ ≥ 0 on their left (triangles are consistently oriented): a segment starts on the edge
-where the triangle's boundary goes from φ ≥ 0 to φ < 0 and ends where it goes back.
+The sign of φ is evaluated at the vertices of the face clusters (tiles) a view visits — never
+for the whole surface — so a view costs what the clusters it visits cost (the face-cluster
+hierarchy, :func:`.view.cluster_visibility`, decides which); then each visited face reads its
+three signs.
+
+A crossing point is identified by its mesh edge, so the two triangles sharing an edge produce the
+same node and chaining is exact. Segments are oriented with φ ≥ 0 on their left (triangles are
+consistently oriented): a segment starts on the edge where the triangle's boundary goes from φ ≥ 0
+to φ < 0 and ends where it goes back. Every kernel works face by face or node by node, so its
+output over a run of faces is the concatenation of its outputs over any split of the run: the
+lines are bitwise the same for any number of threads.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-__all__ = ["segments", "edge_fractions", "face_gradients"]
+from .jit import inline, kernel
+
+__all__ = ["CONTOUR", "SUGGESTIVE", "W2_MIN", "vertex_signs", "segments", "number", "contour_nodes",
+           "suggestive_nodes", "compact"]
+
+CONTOUR, SUGGESTIVE = 0, 1
+#: |w|² below which the view is along the normal and the radial direction is undefined
+W2_MIN = 1e-10
 
 
-def _side_tables() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """For the 8 sign patterns (bit j: φ ≥ 0 at vertex j): crossed?, leaving side, entering side.
-
-    Side j joins vertex j to vertex j + 1; the segment starts on the side going from φ ≥ 0 to
-    φ < 0 and ends on the side going back.
-    """
-    crossed = np.zeros(8, bool)
-    leave = np.zeros(8, np.int64)
-    enter = np.zeros(8, np.int64)
+def _side_tables() -> tuple[np.ndarray, np.ndarray]:
+    """For the 8 sign patterns (bit j: φ ≥ 0 at vertex j): leaving side, entering side (−1 for
+    the two uncrossed patterns). Side j joins vertex j to vertex j + 1."""
+    leave = np.full(8, -1, np.int64)
+    enter = np.full(8, -1, np.int64)
     for code in range(1, 7):
         bit = [(code >> j) & 1 for j in range(3)]
-        crossed[code] = True
         leave[code] = next(j for j in range(3) if bit[j] and not bit[(j + 1) % 3])
         enter[code] = next(j for j in range(3) if not bit[j] and bit[(j + 1) % 3])
-    return crossed, leave, enter
+    return leave, enter
 
 
-_CROSSED, _LEAVE, _ENTER = _side_tables()
+_LEAVE, _ENTER = _side_tables()
 
 
-def segments(
-    faces: np.ndarray,
-    face_edges: np.ndarray,
-    face_ids: np.ndarray,
-    positive: np.ndarray,
-    near: np.ndarray | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Oriented zero-crossing segments on ``faces[face_ids]`` given ``positive`` = (φ ≥ 0) per
-    vertex: the start and end nodes (edge indices) and the face of each segment. With ``near``
-    (bool per vertex), faces none of whose vertices is ``near`` are skipped."""
-    # np.take: several times faster than fancy indexing for these gathers
-    tri = np.take(faces, face_ids, axis=0)
-    bits = positive.view(np.uint8)
-    code = bits.take(tri[:, 0]) | (bits.take(tri[:, 1]) << 1) | (bits.take(tri[:, 2]) << 2)
-    crossed = _CROSSED.take(code)
-    if near is not None:
-        crossed &= near.take(tri[:, 0]) | near.take(tri[:, 1]) | near.take(tri[:, 2])
-    hit = np.flatnonzero(crossed)
-    code, face_ids = code.take(hit), face_ids.take(hit)
-    sides = np.take(face_edges, face_ids, axis=0)
-    rows = np.arange(len(hit))
-    return sides[rows, _LEAVE.take(code)], sides[rows, _ENTER.take(code)], face_ids
+@inline
+def toward_eye(points, v, e, sp):
+    """A vector d from vertex ``v`` towards the eye, not normalised: d = e − sp · p, with
+    (e, sp) = (eye position, 1) in perspective and (−view direction, 0) in a parallel projection
+    (no branch: the compiler vectorises the callers). The signs below need no square root, and
+    n·v = n·d / |d|."""
+    return e[0] - sp * points[v, 0], e[1] - sp * points[v, 1], e[2] - sp * points[v, 2]
 
 
-def edge_fractions(edges: np.ndarray, phi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Vertices a < b of each crossed edge and the fraction t from a to the zero of ``phi``.
-
-    φ(a) and φ(b) lie on opposite sides of 0 (one ≥ 0, one < 0), so the denominator is never 0.
-    """
-    a, b = edges[:, 0], edges[:, 1]
-    pa, pb = phi.take(a), phi.take(b)
-    return a, b, pa / (pa - pb)
+@inline
+def facing_sign(points, normals, v, e, sp):
+    """n·d, of the sign of n·v at vertex ``v``."""
+    x, y, z = toward_eye(points, v, e, sp)
+    return normals[v, 0] * x + normals[v, 1] * y + normals[v, 2] * z
 
 
-def _cross(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    return np.stack(
-        [
-            x[:, 1] * y[:, 2] - x[:, 2] * y[:, 1],
-            x[:, 2] * y[:, 0] - x[:, 0] * y[:, 2],
-            x[:, 0] * y[:, 1] - x[:, 1] * y[:, 0],
-        ],
-        axis=1,
+@inline
+def facing(points, normals, v, e, sp):
+    """n·v at vertex ``v``."""
+    x, y, z = toward_eye(points, v, e, sp)
+    return (normals[v, 0] * x + normals[v, 1] * y + normals[v, 2] * z) / math.sqrt(
+        x * x + y * y + z * z
     )
 
 
-def face_gradients(points: np.ndarray, tri: np.ndarray, phi: np.ndarray):
-    """Area-weighted gradient A·∇φ (3-vector) and area A of each triangle, φ linear on it.
+@inline
+def radial(points, normals, shape, k1, k2, v, e, sp):
+    """κ_r = wᵀ S w / |w|² at vertex ``v`` (w = v − (n·v) n, the same with d for v); where the
+    view is along the normal the radial direction is undefined and κ_r is the mean curvature, a
+    value between κ2 and κ1 like any κ_r, so that it creates no crossing on a face that could
+    not have one."""
+    x, y, z = toward_eye(points, v, e, sp)
+    nx, ny, nz = normals[v, 0], normals[v, 1], normals[v, 2]
+    nd = nx * x + ny * y + nz * z
+    wx, wy, wz = x - nd * nx, y - nd * ny, z - nd * nz
+    ww = wx * wx + wy * wy + wz * wz
+    if ww <= W2_MIN * (x * x + y * y + z * z):
+        return (np.float64(k1[v]) + np.float64(k2[v])) / 2
+    wsw = (
+        shape[v, 0] * wx * wx
+        + shape[v, 1] * wy * wy
+        + shape[v, 2] * wz * wz
+        + 2 * (shape[v, 3] * wx * wy + shape[v, 4] * wx * wz + shape[v, 5] * wy * wz)
+    )
+    return wsw / ww
 
-    For a triangle with unit normal N̂ and edges e_i opposite vertex i (counter-clockwise),
-    ∇φ = Σ_i φ_i N̂ × e_i / (2A). Weighting by A makes a sum over the triangles around a point
-    the area-weighted mean of their gradients, in which near-degenerate slivers (whose gradient
-    is ill-conditioned) count for almost nothing.
-    """
-    p = [np.take(points, tri[:, i], axis=0) for i in range(3)]
-    normal = _cross(p[1] - p[0], p[2] - p[0])
-    double_area = np.sqrt((normal * normal).sum(axis=1))
-    unit = normal / np.maximum(double_area, 1e-30)[:, None]
-    grad = np.zeros_like(normal)
+
+@kernel
+def vertex_signs(kind, tiles, tile_vertex_start, tile_vertices, points, normals, shape, k1, k2,
+                 e, sp, near_min, positive, near):
+    """φ ≥ 0 (``positive``) at the vertices of ``tiles`` and, for suggestive contours, n·v ≥
+    ``near_min`` (``near``, the cheap front-facing pre-test). A vertex shared by two tiles is
+    written twice with the same value."""
+    for q in range(len(tiles)):
+        t = tiles[q]
+        for i in range(tile_vertex_start[t], tile_vertex_start[t + 1]):
+            v = tile_vertices[i]
+            if kind == CONTOUR:
+                positive[v] = facing_sign(points, normals, v, e, sp) >= 0
+            else:
+                positive[v] = radial(points, normals, shape, k1, k2, v, e, sp) >= 0
+                near[v] = facing(points, normals, v, e, sp) >= near_min
+
+
+@kernel
+def segments(faces, face_edges, ids, ranges, positive, near, start, end, face):
+    """Oriented zero-crossing segments on the faces of ``ranges`` (rows [first, stop) of face
+    numbers, or of positions in ``ids`` when it is not empty) given ``positive`` = (φ ≥ 0) per
+    vertex; with a non-empty ``near``, faces none of whose vertices is ``near`` are skipped.
+    Writes the start and end edges and the face of each segment; returns how many."""
+    count = 0
+    indirect = len(ids) > 0
+    check = len(near) > 0
+    for r in range(ranges.shape[0]):
+        for p in range(ranges[r, 0], ranges[r, 1]):
+            f = ids[p] if indirect else p
+            a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
+            code = positive[a] | (positive[b] << 1) | (positive[c] << 2)
+            if code == 0 or code == 7:
+                continue
+            if check and not (near[a] or near[b] or near[c]):
+                continue
+            start[count] = face_edges[f, _LEAVE[code]]
+            end[count] = face_edges[f, _ENTER[code]]
+            face[count] = f
+            count += 1
+    return count
+
+
+@kernel
+def number(start, end, node_of):
+    """Nodes of the segments: each crossed edge numbered in order of first use; returns the edge
+    of each node and each segment's start and end node. ``node_of`` (one int32 per mesh edge,
+    all −1) is scratch, left all −1 again."""
+    m = len(start)
+    node_edge = np.empty(2 * m, np.int64)
+    first = np.empty(m, np.int32)
+    last = np.empty(m, np.int32)
+    count = 0
+    for i in range(m):
+        for side in range(2):
+            e = start[i] if side == 0 else end[i]
+            if node_of[e] < 0:
+                node_of[e] = count
+                node_edge[count] = e
+                count += 1
+            if side == 0:
+                first[i] = node_of[e]
+            else:
+                last[i] = node_of[e]
+    for k in range(count):
+        node_of[node_edge[k]] = -1
+    return node_edge[:count].copy(), first, last
+
+
+@inline
+def _fraction(pa, pb):
+    """Where along a → b a linear φ crosses 0 (one end ≥ 0, the other < 0: never 0 / 0)."""
+    return pa / (pa - pb)
+
+
+@kernel
+def contour_nodes(edges, node_edge, lo, hi, points, normals, gradient, gradient_median, e, sp, out_points, out_strength):
+    """Crossing points of n·v = 0 on nodes [lo, hi) and their strength, |∇f| relative to its
+    median on the surface."""
+    for k in range(lo, hi):
+        a, b = edges[node_edge[k], 0], edges[node_edge[k], 1]
+        t = _fraction(facing(points, normals, a, e, sp),
+                      facing(points, normals, b, e, sp))
+        for c in range(3):
+            out_points[k, c] = points[a, c] + t * (points[b, c] - points[a, c])
+        out_strength[k] = (gradient[a] + t * (gradient[b] - gradient[a])) / gradient_median
+
+
+@inline
+def _sub(points, a, b):
+    return (
+        np.float64(points[a, 0]) - points[b, 0],
+        np.float64(points[a, 1]) - points[b, 1],
+        np.float64(points[a, 2]) - points[b, 2],
+    )
+
+
+@inline
+def _lerp(values, a, b, t):
+    return (
+        values[a, 0] + t * (values[b, 0] - values[a, 0]),
+        values[a, 1] + t * (values[b, 1] - values[a, 1]),
+        values[a, 2] + t * (values[b, 2] - values[a, 2]),
+    )
+
+
+@inline
+def _face_gradient(faces, f, points, normals, shape, k1, k2, e, sp, wx, wy, wz):
+    """(A ∇κ_r)·ŵ and the area A of triangle ``f``, κ_r linear on it: for unit normal N̂ and
+    edges e_i opposite vertex i, A ∇φ = Σ_i φ_i N̂ × e_i / 2. Weighting by A makes a sum over
+    the triangles around a point the area-weighted mean of their gradients, in which
+    near-degenerate slivers (whose gradient is ill-conditioned) count for almost nothing."""
+    p0, p1, p2 = faces[f, 0], faces[f, 1], faces[f, 2]
+    ux, uy, uz = _sub(points, p1, p0)
+    vx, vy, vz = _sub(points, p2, p0)
+    nx, ny, nz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
+    double_area = math.sqrt(nx * nx + ny * ny + nz * nz)
+    scale = max(double_area, 1e-30)
+    nx, ny, nz = nx / scale, ny / scale, nz / scale
+    gx = gy = gz = 0.0
     for i in range(3):
-        grad += phi.take(tri[:, i])[:, None] * _cross(unit, p[(i + 2) % 3] - p[(i + 1) % 3])
-    return grad / 2, double_area / 2
+        vi = faces[f, i]
+        phi = radial(points, normals, shape, k1, k2, vi, e, sp)
+        a, b = faces[f, (i + 2) % 3], faces[f, (i + 1) % 3]
+        ex, ey, ez = _sub(points, a, b)
+        gx += phi * (ny * ez - nz * ey)
+        gy += phi * (nz * ex - nx * ez)
+        gz += phi * (nx * ey - ny * ex)
+    return (gx * wx + gy * wy + gz * wz) / 2, double_area / 2
+
+
+@kernel
+def suggestive_nodes(edges, edge_faces, faces, node_edge, lo, hi, points, normals, shape, k1, k2,
+                     e, sp, min_sin, min_strength, unit, out_points,
+                     out_strength, out_ok):
+    """Crossing points of κ_r = 0 on nodes [lo, hi), their strength D_ŵ κ_r · ``unit`` and whether
+    they pass DeCarlo et al.'s (2003) tests: D_w κ_r > 0, n·v ≥ sin θ_c and strength ≥ t_d.
+
+    D_ŵ κ_r is the area-weighted mean gradient of the linear κ_r over the two triangles of the
+    crossed edge, along ŵ = w/|w|; 0 where both are degenerate.
+    """
+    for k in range(lo, hi):
+        edge = node_edge[k]
+        a, b = edges[edge, 0], edges[edge, 1]
+        t = _fraction(radial(points, normals, shape, k1, k2, a, e, sp),
+                      radial(points, normals, shape, k1, k2, b, e, sp))
+        px, py, pz = _lerp(points, a, b, t)
+        out_points[k, 0], out_points[k, 1], out_points[k, 2] = px, py, pz
+        nx, ny, nz = _lerp(normals, a, b, t)
+        length = max(math.sqrt(nx * nx + ny * ny + nz * nz), 1e-12)
+        nx, ny, nz = nx / length, ny / length, nz / length
+        vx, vy, vz = e[0] - sp * px, e[1] - sp * py, e[2] - sp * pz
+        d = math.sqrt(vx * vx + vy * vy + vz * vz)
+        vx, vy, vz = vx / d, vy / d, vz / d
+        nv = nx * vx + ny * vy + nz * vz
+        wx, wy, wz = vx - nv * nx, vy - nv * ny, vz - nv * nz
+        ww = wx * wx + wy * wy + wz * wz
+        if ww > W2_MIN:
+            w = math.sqrt(ww)
+            wx, wy, wz = wx / w, wy / w, wz / w
+        along, area = _face_gradient(faces, edge_faces[edge, 0], points, normals, shape, k1, k2,
+                                     e, sp, wx, wy, wz)
+        if edge_faces[edge, 1] != edge_faces[edge, 0]:  # on the volume's faces an edge has one triangle
+            more, extra = _face_gradient(faces, edge_faces[edge, 1], points, normals, shape, k1, k2,
+                                         e, sp, wx, wy, wz)
+            along += more
+            area += extra
+        strength = (along / area if area > 0 else 0.0) * unit
+        out_strength[k] = strength
+        out_ok[k] = strength > 0 and strength >= min_strength and ww > W2_MIN and nv >= min_sin
+
+
+@kernel
+def compact(ok, start, end, face, points, strength):
+    """The segments both of whose nodes are ``ok``, and only the nodes they use, renumbered in
+    order of first use (as :func:`number` does), so that the result does not depend on the
+    segments dropped."""
+    local = np.full(len(ok), -1, np.int32)
+    keep = 0
+    for i in range(len(start)):
+        keep += ok[start[i]] and ok[end[i]]
+    s = np.empty(keep, np.int32)
+    e = np.empty(keep, np.int32)
+    fid = np.empty(keep, face.dtype)
+    old = np.empty(2 * keep, np.int64)
+    j = n = 0
+    for i in range(len(start)):
+        if not (ok[start[i]] and ok[end[i]]):
+            continue
+        for side in range(2):
+            k = start[i] if side == 0 else end[i]
+            if local[k] < 0:
+                local[k] = n
+                old[n] = k
+                n += 1
+        s[j], e[j], fid[j] = local[start[i]], local[end[i]], face[i]
+        j += 1
+    out_points = np.empty((n, 3), points.dtype)
+    out_strength = np.empty(n, strength.dtype)
+    for k in range(n):
+        out_points[k] = points[old[k]]
+        out_strength[k] = strength[old[k]]
+    return s, e, fid, out_points, out_strength

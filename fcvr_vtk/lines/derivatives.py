@@ -1,10 +1,18 @@
-"""Derivatives of the sampled field and the geometry tensor of its level sets, in world units.
+"""Derivatives of the field at the isosurface's vertices and the geometry tensor, in world units.
 
 Only the voxels at the ends of the grid edges the isosurface crosses are differentiated ("model only
-what a scene needs", thesis §3.3): a 256³ volume has 16 M voxels but its isosurface touches a few
-hundred thousand. Derivatives are central differences in index space (one-sided at the volume's
-faces), mapped to world (LPS mm) with the spacing and the direction matrix, so that curvature is in
-1/mm whatever the voxel shape.
+what a scene needs", thesis §3.3): a 512×512×275 CT has 72 M voxels but its bone surface touches
+about 2 M grid edges. Derivatives are central differences in index space (one-sided at the
+volume's faces), mapped to world (LPS mm) with the spacing and the direction matrix, so that
+curvature is in 1/mm whatever the voxel shape.
+
+Second derivatives of raw scanner data are dominated by noise and quantisation; they are measured
+at scale σ (an isotropic Gaussian of σ mm applied before differencing, as Kindlmann et al. 2003 do
+with their reconstruction kernels). The volume is never smoothed whole: it is walked in slabs of
+``SLAB`` slices, and each slab smooths only the box around its vertices' stencils (plus the
+kernel's reach), in float32, then differentiates there. A smoothed voxel's value is the same
+sum in the same order whatever box it is computed in, so the result depends neither on the slabs
+nor on the threads; memory is a few slab boxes instead of a float copy of the volume.
 
 The geometry tensor follows thesis Eq 3.5–3.8 (after Kindlmann et al. 2003):
 
@@ -18,60 +26,23 @@ normal curvature is κ_n(t) = tᵀ S t = −tᵀ H t / |g|.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-__all__ = [
-    "index_derivatives",
-    "world_matrix",
-    "to_world",
-    "hessian_times",
-    "geometry_tensor",
-    "principal_curvatures",
-]
+from .jit import inline, kernel
+
+__all__ = ["SYM", "SLAB", "TRUNCATE", "world_matrix", "gaussian_weights", "vertex_geometry"]
 
 #: order of the 6 stored components of a symmetric 3x3 tensor
 SYM = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
-
-
-def index_derivatives(
-    flat: np.ndarray, dims: tuple[int, int, int], ijk: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """Gradient ``(m, 3)`` and Hessian ``(m, 6)`` (order :data:`SYM`) at voxels ``ijk``, per index.
-
-    ``flat`` is the volume raveled in VTK order (i fastest), ``dims`` = (nx, ny, nz) with every
-    dimension ≥ 3. Central differences; at a face of the volume the first derivative is one-sided
-    and the second derivative is that of the neighbouring interior voxel. A stencil that reads a
-    non-finite voxel gives a non-finite result, which the caller masks.
-    """
-    ijk = np.asarray(ijk, dtype=np.int64)
-    strides = np.array([1, dims[0], dims[0] * dims[1]], dtype=np.int64)
-    base = ijk @ strides
-
-    def at(offset: np.ndarray) -> np.ndarray:
-        return flat.take(base + offset).astype(np.float64)
-
-    plus, minus, shift = [], [], []
-    for a in range(3):
-        c, n = ijk[:, a], dims[a]
-        plus.append((np.minimum(c + 1, n - 1) - c) * strides[a])
-        minus.append((c - np.maximum(c - 1, 0)) * strides[a])
-        shift.append((np.clip(c, 1, n - 2) - c) * strides[a])
-    steps = [(p + m) / strides[a] for a, (p, m) in enumerate(zip(plus, minus))]
-
-    g = np.empty((len(base), 3))
-    h = np.empty((len(base), 6))
-    for a in range(3):
-        g[:, a] = (at(plus[a]) - at(-minus[a])) / steps[a]
-        s = shift[a]
-        h[:, a] = at(s + strides[a]) - 2.0 * at(s) + at(s - strides[a])
-    for col, (a, b) in enumerate(SYM[3:], start=3):
-        h[:, col] = (
-            at(plus[a] + plus[b])
-            - at(plus[a] - minus[b])
-            - at(plus[b] - minus[a])
-            + at(-minus[a] - minus[b])
-        ) / (steps[a] * steps[b])
-    return g, h
+#: slices per slab of the derivative pass (fixed: the output must not depend on the threads)
+SLAB = 24
+#: Gaussian kernels are cut at this many σ
+TRUNCATE = 3.0
+#: voxels around a grid edge's ends that the derivative stencils read (the Hessian's diagonal is
+#: taken one voxel inside at the volume's faces, hence 2)
+STENCIL = 2
 
 
 def world_matrix(spacing: tuple[float, float, float], direction: np.ndarray) -> np.ndarray:
@@ -79,65 +50,261 @@ def world_matrix(spacing: tuple[float, float, float], direction: np.ndarray) -> 
     return np.asarray(direction, float) @ np.diag(1.0 / np.asarray(spacing, float))
 
 
-def to_world(g: np.ndarray, h: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Index-space gradient and Hessian → world space (mm) with ``m`` from :func:`world_matrix`:
-    ∇f ↦ M ∇f and H ↦ M H Mᵀ, written out per component (a batched 3x3 product is slower)."""
-    gw = g @ m.T
-    if np.allclose(m, np.diag(np.diag(m))):
-        dm = np.diag(m)
-        return gw, h * np.array([dm[a] * dm[b] for a, b in SYM])
-    hw = np.zeros_like(h)
-    for col, (a, b) in enumerate(SYM):
-        for src, (i, j) in enumerate(SYM):
-            w = m[a, i] * m[b, j] + (m[a, j] * m[b, i] if i != j else 0.0)
-            if w:
-                hw[:, col] += w * h[:, src]
-    return gw, hw
+def gaussian_weights(sigma_voxels: float) -> np.ndarray:
+    """Normalised sampled Gaussian of ``sigma_voxels``, cut at :data:`TRUNCATE` σ ([1] for 0)."""
+    if sigma_voxels <= 0:
+        return np.ones(1, np.float32)
+    radius = int(TRUNCATE * sigma_voxels + 0.5)
+    x = np.arange(-radius, radius + 1, dtype=np.float64)
+    w = np.exp(-0.5 * (x / sigma_voxels) ** 2)
+    return (w / w.sum()).astype(np.float32)
 
 
-def hessian_times(h: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """H x for symmetric H given as 6 components (order :data:`SYM`) and vectors x, (m, 3)."""
-    return np.stack(
-        [
-            h[:, 0] * x[:, 0] + h[:, 3] * x[:, 1] + h[:, 4] * x[:, 2],
-            h[:, 3] * x[:, 0] + h[:, 1] * x[:, 1] + h[:, 5] * x[:, 2],
-            h[:, 4] * x[:, 0] + h[:, 5] * x[:, 1] + h[:, 2] * x[:, 2],
-        ],
-        axis=1,
-    )
+@kernel
+def grid_edges(pts, out_a, out_b, out_t, dims):
+    """Each vertex's grid edge: voxel a (i, j, k), voxel b and the fraction t from a to b.
 
-
-def geometry_tensor(
-    g: np.ndarray, h: np.ndarray, min_gradient: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Normal ``n``, geometry tensor ``S`` (6 components), ``|g|`` and a validity mask.
-
-    Thesis Eq 3.6–3.7: S = −P H P / |g|, expanded as
-    P H P = H − n (Hn)ᵀ − (Hn) nᵀ + (nᵀHn) n nᵀ. Where |g| ≤ ``min_gradient`` (a flat plateau,
-    a saddle of the field) or a derivative is not finite (NaN voxels nearby) the level set has
-    no defined normal: those points are flagged invalid and get n = 0, S = 0 instead of NaN.
+    Flying edges puts a vertex on a grid edge: two coordinates are integers, the third is not.
     """
-    gmag = np.sqrt((g * g).sum(axis=1))
-    valid = np.isfinite(gmag) & np.isfinite(h).all(axis=1) & (gmag > min_gradient)
-    safe = np.where(valid, gmag, 1.0)
-    n = np.where(valid[:, None], -g / safe[:, None], 0.0)
-    h = np.where(valid[:, None], h, 0.0)
-    hn = hessian_times(h, n)
-    nhn = (n * hn).sum(axis=1)
-    s = np.empty_like(h)
-    for col, (a, b) in enumerate(SYM):
-        php = h[:, col] - n[:, a] * hn[:, b] - hn[:, a] * n[:, b] + nhn * n[:, a] * n[:, b]
-        s[:, col] = -php / safe
-    return n, s, np.where(valid, gmag, 0.0), valid
+    for v in range(pts.shape[0]):
+        best, axis = -1.0, 0
+        for c in range(3):
+            x = pts[v, c]
+            frac = abs(x - round(x))
+            if frac > best:
+                best, axis = frac, c
+        for c in range(3):
+            r = int(round(pts[v, c]))
+            out_a[v, c] = r
+            out_b[v, c] = r
+        lo = int(math.floor(pts[v, axis]))
+        out_a[v, axis] = lo
+        out_b[v, axis] = min(lo + 1, dims[axis] - 1)
+        out_t[v] = pts[v, axis] - lo
 
 
-def principal_curvatures(s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """κ1 ≥ κ2 of the geometry tensor (thesis Eq 3.8), the square root's argument clamped at 0.
+@kernel
+def _smooth_box(raw, wx, wy, wz, out):
+    """Separable Gaussian (weights per axis) of ``raw`` (z, y, x) into ``out``, which is
+    ``raw`` cropped by each kernel's radius (x first, then y, then z)."""
+    nz, ny = raw.shape[0], raw.shape[1]
+    oz, oy, ox = out.shape
+    tx = np.zeros((nz, ny, ox), np.float32)
+    for z in range(nz):
+        for y in range(ny):
+            for o in range(len(wx)):
+                wo = wx[o]
+                for x in range(ox):
+                    tx[z, y, x] += wo * raw[z, y, x + o]
+    ty = np.zeros((nz, oy, ox), np.float32)
+    for z in range(nz):
+        for o in range(len(wy)):
+            wo = wy[o]
+            for y in range(oy):
+                for x in range(ox):
+                    ty[z, y, x] += wo * tx[z, y + o, x]
+    for o in range(len(wz)):
+        wo = wz[o]
+        for z in range(oz):
+            for y in range(oy):
+                for x in range(ox):
+                    out[z, y, x] += wo * ty[z + o, y, x]
 
-    S has eigenvalue 0 along n, so its trace T = κ1 + κ2 and F² = κ1² + κ2²; rounding can make
-    2F² − T² = (κ1 − κ2)² slightly negative on umbilic points (a sphere), hence the clamp.
+
+@inline
+def _at(s, lo, i, j, k):
+    return np.float64(s[k - lo[2], j - lo[1], i - lo[0]])
+
+
+@inline
+def _derivatives(s, lo, dims, c, g, h):
+    """Index-space gradient g (3) and Hessian h (6, order SYM) of the smoothed box ``s`` (whose
+    voxel (0, 0, 0) is ``lo``) at voxel ``c``: central differences, one-sided at the volume's
+    faces, where the second derivative is that of the neighbouring interior voxel."""
+    plus = np.empty(3, np.int64)
+    minus = np.empty(3, np.int64)
+    for a in range(3):
+        plus[a] = min(c[a] + 1, dims[a] - 1) - c[a]
+        minus[a] = c[a] - max(c[a] - 1, 0)
+    i, j, k = c[0], c[1], c[2]
+    g[0] = (_at(s, lo, i + plus[0], j, k) - _at(s, lo, i - minus[0], j, k)) / (plus[0] + minus[0])
+    g[1] = (_at(s, lo, i, j + plus[1], k) - _at(s, lo, i, j - minus[1], k)) / (plus[1] + minus[1])
+    g[2] = (_at(s, lo, i, j, k + plus[2]) - _at(s, lo, i, j, k - minus[2])) / (plus[2] + minus[2])
+    si = min(max(i, 1), dims[0] - 2)
+    sj = min(max(j, 1), dims[1] - 2)
+    sk = min(max(k, 1), dims[2] - 2)
+    h[0] = _at(s, lo, si + 1, j, k) - 2.0 * _at(s, lo, si, j, k) + _at(s, lo, si - 1, j, k)
+    h[1] = _at(s, lo, i, sj + 1, k) - 2.0 * _at(s, lo, i, sj, k) + _at(s, lo, i, sj - 1, k)
+    h[2] = _at(s, lo, i, j, sk + 1) - 2.0 * _at(s, lo, i, j, sk) + _at(s, lo, i, j, sk - 1)
+    pi, pj, pk, mi, mj, mk = plus[0], plus[1], plus[2], minus[0], minus[1], minus[2]
+    h[3] = (
+        _at(s, lo, i + pi, j + pj, k)
+        - _at(s, lo, i + pi, j - mj, k)
+        - _at(s, lo, i - mi, j + pj, k)
+        + _at(s, lo, i - mi, j - mj, k)
+    ) / ((pi + mi) * (pj + mj))
+    h[4] = (
+        _at(s, lo, i + pi, j, k + pk)
+        - _at(s, lo, i + pi, j, k - mk)
+        - _at(s, lo, i - mi, j, k + pk)
+        + _at(s, lo, i - mi, j, k - mk)
+    ) / ((pi + mi) * (pk + mk))
+    h[5] = (
+        _at(s, lo, i, j + pj, k + pk)
+        - _at(s, lo, i, j + pj, k - mk)
+        - _at(s, lo, i, j - mj, k + pk)
+        + _at(s, lo, i, j - mj, k - mk)
+    ) / ((pj + mj) * (pk + mk))
+
+
+@kernel
+def _slab_geometry(s, lo, dims, ids, a, b, t, m, min_gradient, normals, shape, k1, k2, gmag, ok):
+    """Normal, geometry tensor, κ1 ≥ κ2, |∇f| and validity at the vertices ``ids`` of one slab
+    from its smoothed box ``s``; ``m`` maps index-space derivatives to world (mm)."""
+    ga, ha = np.empty(3), np.empty(6)
+    gb, hb = np.empty(3), np.empty(6)
+    gi, hi = np.empty(3), np.empty(6)
+    hm = np.empty((3, 3))
+    hw = np.empty((3, 3))
+    g = np.empty(3)
+    n = np.empty(3)
+    hn = np.empty(3)
+    for q in range(len(ids)):
+        v = ids[q]
+        _derivatives(s, lo, dims, a[v], ga, ha)
+        _derivatives(s, lo, dims, b[v], gb, hb)
+        tv = t[v]
+        for c in range(3):
+            gi[c] = ga[c] + tv * (gb[c] - ga[c])
+        for c in range(6):
+            hi[c] = ha[c] + tv * (hb[c] - ha[c])
+        for r in range(3):
+            g[r] = m[r, 0] * gi[0] + m[r, 1] * gi[1] + m[r, 2] * gi[2]
+        hm[0, 0], hm[1, 1], hm[2, 2] = hi[0], hi[1], hi[2]
+        hm[0, 1] = hm[1, 0] = hi[3]
+        hm[0, 2] = hm[2, 0] = hi[4]
+        hm[1, 2] = hm[2, 1] = hi[5]
+        for r in range(3):
+            for c in range(3):
+                acc = 0.0
+                for p in range(3):
+                    for q2 in range(3):
+                        acc += m[r, p] * hm[p, q2] * m[c, q2]
+                hw[r, c] = acc
+        mag = math.sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2])
+        finite = math.isfinite(mag)
+        for r in range(3):
+            for c in range(3):
+                finite = finite and math.isfinite(hw[r, c])
+        if not (finite and mag > min_gradient):
+            ok[v] = False
+            for c in range(3):
+                normals[v, c] = 0.0
+            for c in range(6):
+                shape[v, c] = 0.0
+            k1[v] = k2[v] = gmag[v] = 0.0
+            continue
+        ok[v] = True
+        for c in range(3):
+            n[c] = -g[c] / mag
+        for r in range(3):
+            hn[r] = hw[r, 0] * n[0] + hw[r, 1] * n[1] + hw[r, 2] * n[2]
+        nhn = n[0] * hn[0] + n[1] * hn[1] + n[2] * hn[2]
+        # S = −P H P / |g|, P H P = H − n (Hn)ᵀ − (Hn) nᵀ + (nᵀHn) n nᵀ, rounded to float32
+        for col in range(6):
+            r, c = (0, 1, 2, 0, 0, 1)[col], (0, 1, 2, 1, 2, 2)[col]
+            php = hw[r, c] - n[r] * hn[c] - hn[r] * n[c] + nhn * n[r] * n[c]
+            shape[v, col] = np.float32(-php / mag)
+        sv = shape[v]
+        tr = np.float64(sv[0]) + np.float64(sv[1]) + np.float64(sv[2])
+        f2 = 0.0
+        for c in range(3):
+            f2 += np.float64(sv[c]) ** 2
+        for c in range(3, 6):
+            f2 += 2.0 * np.float64(sv[c]) ** 2
+        root = math.sqrt(max(2.0 * f2 - tr * tr, 0.0))
+        k1[v] = (tr + root) / 2.0
+        k2[v] = (tr - root) / 2.0
+        for c in range(3):
+            normals[v, c] = n[c]
+        gmag[v] = mag
+
+
+@kernel
+def _slab_order(slab_of, count):
+    """Vertices grouped by slab (a counting sort, stable) and the slab boundaries."""
+    start = np.zeros(count + 1, np.int64)
+    for v in range(len(slab_of)):
+        start[slab_of[v] + 1] += 1
+    for s in range(count):
+        start[s + 1] += start[s]
+    fill = start[:-1].copy()
+    order = np.empty(len(slab_of), np.int64)
+    for v in range(len(slab_of)):
+        order[fill[slab_of[v]]] = v
+        fill[slab_of[v]] += 1
+    return order, start
+
+
+@kernel
+def _box(ids, a, b):
+    """Index bounding box (lo, hi inclusive) of the voxels a and b of the vertices ``ids``."""
+    lo = np.full(3, 1 << 40, np.int64)
+    hi = np.full(3, -1, np.int64)
+    for q in range(len(ids)):
+        v = ids[q]
+        for c in range(3):
+            lo[c] = min(lo[c], a[v, c], b[v, c])
+            hi[c] = max(hi[c], a[v, c], b[v, c])
+    return lo, hi
+
+
+def vertex_geometry(array, spacing, direction, pts, sigma: float, min_gradient: float, run):
+    """Normals (N, 3), geometry tensors (N, 6), κ1, κ2, |∇f| (float32) and validity (bool) at
+    the vertices ``pts`` (index coordinates on grid edges) of a volume ``array`` (z, y, x).
+
+    ``sigma`` is the derivative scale in mm (0: raw central differences); ``run(fn, items)``
+    maps ``fn`` over the slabs (the caller's thread pool). Non-finite voxels within a stencil's
+    reach make the vertex invalid.
     """
-    t = s[:, 0] + s[:, 1] + s[:, 2]
-    f2 = (s[:, :3] ** 2).sum(axis=1) + 2.0 * (s[:, 3:] ** 2).sum(axis=1)
-    root = np.sqrt(np.maximum(2.0 * f2 - t * t, 0.0))
-    return (t + root) / 2.0, (t - root) / 2.0
+    nz, ny, nx = array.shape
+    dims = np.array([nx, ny, nz], np.int64)
+    n = len(pts)
+    a = np.empty((n, 3), np.int64)
+    b = np.empty((n, 3), np.int64)
+    t = np.empty(n, np.float64)
+    grid_edges(pts, a, b, t, dims)
+    weights = [gaussian_weights(sigma / s if sigma > 0 else 0.0) for s in spacing]
+    reach = np.array([(len(w) - 1) // 2 for w in weights], np.int64)
+    count = -(-nz // SLAB)
+    order, start = _slab_order((a[:, 2] // SLAB).astype(np.int64), count)
+    m = world_matrix(spacing, direction)
+    normals = np.empty((n, 3), np.float32)
+    shape = np.empty((n, 6), np.float32)
+    k1, k2, gmag = (np.empty(n, np.float32) for _ in range(3))
+    ok = np.empty(n, np.bool_)
+
+    def slab(index: int) -> None:
+        ids = order[start[index] : start[index + 1]]
+        if not len(ids):
+            return
+        lo, hi = _box(ids, a, b)
+        lo = np.maximum(lo - STENCIL, 0)
+        hi = np.minimum(hi + STENCIL, dims - 1)
+        raw_lo, raw_hi = lo - reach, hi + reach
+        inside_lo, inside_hi = np.maximum(raw_lo, 0), np.minimum(raw_hi, dims - 1)
+        raw = array[
+            inside_lo[2] : inside_hi[2] + 1,
+            inside_lo[1] : inside_hi[1] + 1,
+            inside_lo[0] : inside_hi[0] + 1,
+        ].astype(np.float32)
+        # "nearest" edges: the volume's border voxels repeated over the kernel's reach
+        pad = [(int(inside_lo[c] - raw_lo[c]), int(raw_hi[c] - inside_hi[c])) for c in (2, 1, 0)]
+        if any(p != (0, 0) for p in pad):
+            raw = np.pad(raw, pad, mode="edge")
+        box = np.zeros(tuple(int(x) for x in (hi - lo + 1)[::-1]), np.float32)
+        _smooth_box(raw, weights[0], weights[1], weights[2], box)
+        _slab_geometry(box, lo, dims, ids, a, b, t, m, min_gradient, normals, shape, k1, k2, gmag, ok)
+
+    run(slab, list(range(count)))
+    return normals, shape, k1, k2, gmag, ok

@@ -44,10 +44,10 @@ import numpy as np
 
 from ..errors import FcvrError, ParameterError
 from ..volume import Volume
-from . import chain, nodes, tiles
-from .parallel import map_ordered, map_runs, packets, pooled, resolve_threads
+from . import chain, crossings, tiles
+from .parallel import map_ordered, packets, resolve_threads
 from .surface import IsoSurface, build_surface
-from .view import Eye, block_visibility, dot, eye_of, radial_curvature, view_vectors
+from .view import Eye, cluster_visibility, eye_of
 
 __all__ = ["LineExtractor", "extract_lines", "KINDS", "MODES", "CONTOUR", "SUGGESTIVE"]
 
@@ -61,15 +61,9 @@ MIN_STRENGTH = 2.0
 #: n·v slack of the cheap per-face front-facing pre-test of suggestive contours (the exact test
 #: is at the crossing points)
 FRONT_SLACK = 0.05
-#: interactive mode computes n·v and κ_r only at the searched faces' vertices when it searches
-#: fewer faces than this share of the surface
-SUBSET_FACES = 0.5
-#: smallest per-view packet (faces, vertices or crossing points) run beside another. Two threads
-#: gain nothing on numpy calls over fewer elements, and lose: each call then lasts about as long
-#: as handing the GIL back to the thread that waits for it (BENCHMARKS.md, "Thread scaling of
-#: numpy work against packet size"). Surfaces of up to ~2.5·10⁵ faces therefore run per view on
-#: one thread, larger ones on all.
-VIEW_PACKET = 1 << 17
+#: fewest faces (or crossing points) per per-view packet run beside another: below that,
+#: handing a packet to a second thread costs more than it saves
+VIEW_PACKET = 1 << 14
 
 
 def _kinds(kinds: str | Iterable[str]) -> tuple[str, ...]:
@@ -126,6 +120,9 @@ class LineExtractor:
         self._surface: IsoSurface | None = None
         self._previous: dict[str, np.ndarray] = {}
         self._previous_eye: Eye | None = None
+        # per-view scratch: one int32 per mesh edge, sign bytes per vertex
+        self._node_of: np.ndarray | None = None
+        self._signs: dict[str, np.ndarray] | None = None
         self.timings: dict[str, float] = {}
 
     def clone(self) -> LineExtractor:
@@ -174,18 +171,7 @@ class LineExtractor:
         parts: dict[str, tuple] = {}
         if len(surface.faces):
             selected = self._select(surface, eye, kinds, mode)
-            searched = sum(len(f) for f in selected.values())
-            if mode == "full" or searched > SUBSET_FACES * len(surface.faces):
-                # (nearly) every vertex is used: finding which would cost more than it saves
-                every = {"contours": None, "suggestive": surface.suggestive_vertices}
-                where = {k: every[k] for k in kinds}
-            else:
-                where = {
-                    k: _vertices_of(surface, f, k == "suggestive") for k, f in selected.items()
-                }
-            nv, kr = self._vertex_functions(surface, eye, where, threads)
-            thresholds = (min_angle_deg, min_strength)
-            parts = self._lines(surface, eye, selected, nv, kr, threads, *thresholds)
+            parts = self._lines(surface, eye, selected, threads, min_angle_deg, min_strength)
         self.timings["view_dependent_s"] = time.perf_counter() - t0
         return _polydata(parts)
 
@@ -195,106 +181,136 @@ class LineExtractor:
         surface: IsoSurface,
         eye: Eye,
         selected: dict[str, np.ndarray],
-        nv: np.ndarray,
-        kr: np.ndarray,
         threads: int,
         min_angle_deg: float,
         min_strength: float,
     ) -> dict[str, tuple]:
         """(points, strength, (offsets, connectivity)) of each kind's lines on the ``selected``
-        faces, in two pooled passes: segments on runs of faces, then values at runs of their
-        crossing points (:mod:`.nodes`); the faces carrying lines seed interactive mode."""
-        near = nv >= math.sin(math.radians(min_angle_deg)) - FRONT_SLACK
-        phi = {"contours": (nv, None), "suggestive": (kr, near)}
+        face ranges, in compiled packets: segments on runs of faces, then values at runs of their
+        crossing points; the faces carrying lines seed interactive mode."""
+        geometry = (surface.points, surface.normals, surface.shape, surface.k1, surface.k2)
+        view = _view(eye)
+        near_min = math.sin(math.radians(min_angle_deg)) - FRONT_SLACK
+        n = len(surface.points)
+        if self._signs is None:
+            self._signs = {k: np.empty(n, np.uint8) for k in ("contours", "suggestive", "near")}
+        signs = self._signs
+        none = np.zeros(0, np.int64)
+        ids = {"contours": none, "suggestive": surface.suggestive_faces}
+        tile_start = {"contours": surface.tiles.start, "suggestive": surface.suggestive_tile_start}
+        near = {"contours": signs["near"][:0], "suggestive": signs["near"]}
+
+        def vertices(task):
+            kind, chosen = task
+            crossings.vertex_signs(
+                KINDS.index(kind), chosen, surface.tile_vertex_start, surface.tile_vertices,
+                *geometry, *view, near_min, signs[kind], signs["near"],
+            )
+
+        chosen = {k: np.flatnonzero(m) for k, m in selected.items()}
+        weight = np.diff(surface.tile_vertex_start)
+        tasks = [(k, part) for k, c in chosen.items() for part in _split_ids(c, weight, threads)]
+        map_ordered(vertices, tasks, threads)
+
+        def segments(task):
+            kind, ranges = task
+            size = int((ranges[:, 1] - ranges[:, 0]).sum())
+            start, end = np.empty(size, np.int32), np.empty(size, np.int32)
+            face = np.empty(size, np.int64)
+            n = crossings.segments(
+                surface.faces, surface.face_edges, ids[kind], ranges, signs[kind], near[kind],
+                start, end, face,
+            )
+            return start[:n], end[:n], face[:n]
+
+        ranges = {k: _ranges(tile_start[k], m) for k, m in selected.items()}
+        self.timings["faces_visited"] = sum(
+            int((r[:, 1] - r[:, 0]).sum()) for r in ranges.values()
+        ) / max(1, len(surface.faces) * len(ranges))
+        tasks = [(k, part) for k, r in ranges.items() for part in _split(r, threads)]
+        found: dict[str, list] = {k: [] for k in selected}
+        for (kind, _), result in zip(tasks, map_ordered(segments, tasks, threads)):
+            found[kind].append(result)
+        if self._node_of is None:
+            self._node_of = np.full(len(surface.edges), -1, np.int32)
+        numbered = {}
+        for kind, results in found.items():
+            start, end, face = (np.concatenate(x) for x in zip(*results))
+            node_edge, first, last = crossings.number(start, end, self._node_of)
+            numbered[kind] = (node_edge, first, last, face)
+        values = self._node_values(surface, eye, numbered, threads, min_angle_deg, min_strength)
         parts = {}
-        segments = map_runs(
-            lambda kind, ids: nodes.segments(surface, ids, *phi[kind]),
-            selected,
-            threads,
-            VIEW_PACKET,
-        )
-        numbered = {
-            k: nodes.number(len(surface.edges), start, end)
-            for k, (start, end, _) in segments.items()
-        }
-
-        def values(kind: str, edges: np.ndarray) -> tuple:
-            if kind == "contours":
-                return nodes.contour_nodes(surface, edges, nv)
-            return nodes.suggestive_nodes(surface, eye, edges, kr, min_angle_deg, min_strength)
-
-        found = map_runs(values, {k: n[0] for k, n in numbered.items()}, threads, VIEW_PACKET)
         self._previous.update((k, np.zeros(0, np.int64)) for k in selected)
-        for kind, (points, strength, *ok) in found.items():
-            _, start, end = numbered[kind]
-            fids = segments[kind][2]
-            if ok:  # suggestive: both ends must pass the thresholds
-                start, end, fids, points, strength = nodes.compact(
-                    ok[0].take(start) & ok[0].take(end), start, end, fids, points, strength
+        for kind, (node_edge, start, end, face) in numbered.items():
+            points, strength, ok = values[kind]
+            if ok is not None:  # suggestive: both ends must pass the thresholds
+                start, end, face, points, strength = crossings.compact(
+                    ok, start, end, face, points, strength
                 )
             parts[kind] = (points, strength, start, end)
-            self._previous[kind] = fids
+            self._previous[kind] = face
         self._previous_eye = eye
         chained = map_ordered(
             lambda k: chain.polylines(parts[k][2], parts[k][3], len(parts[k][0])),
             list(parts),
-            pooled(threads, (len(p[2]) for p in parts.values()), VIEW_PACKET),
+            threads if sum(len(p[2]) for p in parts.values()) >= VIEW_PACKET else 1,
         )
         return {k: (*parts[k][:2], lines) for k, lines in zip(list(parts), chained)}
 
-    def _vertex_functions(self, surface: IsoSurface, eye: Eye, where: dict, threads: int):
-        """n·v and κ_r at the vertices ``where[kind]`` (None: all) each kind needs, in packets.
-
-        Both are needed at a suggestive candidate (n·v for the front-facing test), so n·v is
-        computed on the union.
-        """
-        n = len(surface.points)
-        nv = np.zeros(n, np.float32)
-        kr = np.zeros(n, np.float32)
-
-        def functions(task):
-            idx, curvature = task
-            v = view_vectors(eye, np.take(surface.points, idx, axis=0))
-            normals = np.take(surface.normals, idx, axis=0)
-            if not curvature:
-                nv[idx] = dot(v, normals)
-                return
-            mean = (surface.k1.take(idx) + surface.k2.take(idx)) / 2
-            kr[idx], nv[idx] = radial_curvature(
-                v, normals, np.take(surface.shape, idx, axis=0), mean
-            )
-
+    def _node_values(self, surface, eye, numbered, threads, min_angle_deg, min_strength):
+        """Points, strengths and (suggestive) threshold tests of every kind's crossing points,
+        in packets of nodes."""
+        view = _view(eye)
+        out = {}
         tasks = []
-        for kind, curvature in (("contours", False), ("suggestive", True)):
-            if kind in where:
-                idx = np.arange(n) if where[kind] is None else where[kind]
-                tasks += [
-                    (idx[a:b], curvature)
-                    for a, b in packets(len(idx), threads, VIEW_PACKET, per_thread=1)
-                ]
-        map_ordered(functions, tasks, pooled(threads, (len(t[0]) for t in tasks), VIEW_PACKET))
-        return nv, kr
+        for kind, (node_edge, *_) in numbered.items():
+            n = len(node_edge)
+            points, strength = np.empty((n, 3), np.float32), np.empty(n, np.float32)
+            ok = np.empty(n, np.bool_) if kind == "suggestive" else None
+            out[kind] = (points, strength, ok)
+            tasks += [(kind, a, b) for a, b in packets(n, threads, VIEW_PACKET, per_thread=1)]
+
+        def run(task):
+            kind, lo, hi = task
+            node_edge = numbered[kind][0]
+            points, strength, ok = out[kind]
+            if kind == "contours":
+                crossings.contour_nodes(
+                    surface.edges, node_edge, lo, hi, surface.points, surface.normals,
+                    surface.gradient, surface.gradient_median, *view, points, strength,
+                )
+            else:
+                crossings.suggestive_nodes(
+                    surface.edges, surface.edge_faces, surface.faces, node_edge, lo, hi,
+                    surface.points, surface.normals, surface.shape, surface.k1, surface.k2,
+                    *view, math.sin(math.radians(min_angle_deg)), min_strength,
+                    surface.feature_size**2, points, strength, ok,
+                )
+
+        map_ordered(run, tasks, threads)
+        return out
 
     def _select(self, surface: IsoSurface, eye: Eye, kinds, mode: str) -> dict[str, np.ndarray]:
-        """Face indices each kind searches: culled blocks out; in interactive mode only the
-        tiles around the previous frame's lines."""
-        contour_blocks, front_blocks = block_visibility(surface, eye)
+        """The tiles (bool per tile) each kind searches: those the face-cluster hierarchy cannot
+        rule out; in interactive mode only those around the previous frame's lines."""
+        contour_tiles, front_tiles = cluster_visibility(surface, *_view(eye))
         turn = _turn_deg(self._previous_eye, eye)
         out = {}
         for kind in kinds:
-            blocks = contour_blocks if kind == "contours" else front_blocks
-            suggestive = kind == "suggestive"
+            tiles_ = contour_tiles if kind == "contours" else front_tiles
             previous = self._previous.get(kind)
             if mode == "interactive" and previous is not None and len(previous):
                 rings = tiles.rings_for(kind, turn)
-                near = blocks.take(surface.tiles.block) & surface.tiles.around(previous, rings)
-                faces = surface.suggestive_faces if suggestive else slice(None)
-                chosen = np.flatnonzero(near.take(surface.tiles.face_tile[faces]))
-            else:
-                start = surface.suggestive_block_start if suggestive else surface.block_start
-                chosen = _ranges(start, blocks)
-            out[kind] = surface.suggestive_faces.take(chosen) if suggestive else chosen
+                tiles_ = tiles_ & surface.tiles.around(previous, rings)
+            out[kind] = tiles_
         return out
+
+
+def _view(eye: Eye) -> tuple[np.ndarray, float]:
+    """(e, sp) of :func:`.crossings.toward_eye`: the vector towards the eye from p is e − sp p."""
+    if eye.parallel:
+        return -np.asarray(eye.direction, float), 0.0
+    return np.asarray(eye.position, float), 1.0
 
 
 def _turn_deg(previous: Eye | None, eye: Eye) -> float:
@@ -306,26 +322,51 @@ def _turn_deg(previous: Eye | None, eye: Eye) -> float:
 
 
 def _ranges(start: np.ndarray, selected: np.ndarray) -> np.ndarray:
-    """Indices ``i`` with ``start[r] <= i < start[r + 1]`` for the ``selected`` ranges r."""
-    starts, stops = start[:-1][selected], start[1:][selected]
-    sizes = stops - starts
-    total = int(sizes.sum())
-    if total == start[-1]:
-        return np.arange(total)
-    offsets = np.repeat(starts - np.r_[0, np.cumsum(sizes)[:-1]], sizes)
-    return np.arange(total) + offsets
+    """Rows [start[r], start[r + 1]) of the ``selected`` r, neighbours merged, empty ones out."""
+    first, stop = start[:-1][selected], start[1:][selected]
+    keep = stop > first
+    first, stop = first[keep], stop[keep]
+    if len(first) == 0:
+        return np.zeros((0, 2), np.int64)
+    new = np.r_[True, first[1:] != stop[:-1]]
+    last = np.r_[np.flatnonzero(new)[1:] - 1, len(first) - 1]
+    return np.stack([first[new], stop[last]], axis=1).astype(np.int64)
 
 
-def _vertices_of(surface: IsoSurface, face_ids: np.ndarray, across_edges: bool) -> np.ndarray:
-    """Sorted vertices of the faces ``face_ids`` and, ``across_edges``, of the faces that share
-    an edge with them: D_ŵ κ_r at a crossing point reads κ_r on both triangles of its edge, one
-    of which may lie outside the faces searched."""
-    if across_edges:
-        sides = np.take(surface.face_edges, face_ids, axis=0).reshape(-1)
-        face_ids = np.take(surface.edge_faces, sides, axis=0).reshape(-1)
-    used = np.zeros(len(surface.points), bool)
-    used[np.take(surface.faces, face_ids, axis=0).reshape(-1)] = True
-    return np.flatnonzero(used)
+def tiles_of(surface: IsoSurface, face_ids: np.ndarray) -> np.ndarray:
+    """The tiles (bool per tile) holding ``face_ids``."""
+    out = np.zeros(surface.tiles.count, bool)
+    out[surface.tiles.face_tile.take(face_ids)] = True
+    return out
+
+
+def _split_ids(ids: np.ndarray, weight: np.ndarray, threads: int) -> list[np.ndarray]:
+    """``ids`` cut into one run of about equal total ``weight`` per thread (fewer when light)."""
+    if len(ids) == 0:
+        return []
+    cum = np.cumsum(weight.take(ids))
+    count = max(1, min(threads, int(cum[-1]) // VIEW_PACKET))
+    cuts = np.searchsorted(cum, [round(p * cum[-1] / count) for p in range(1, count)])
+    return [part for part in np.split(ids, cuts) if len(part)]
+
+
+def _split(ranges: np.ndarray, threads: int) -> list[np.ndarray]:
+    """``ranges`` cut into one run of about equal face count per thread (fewer when small)."""
+    before = np.r_[0, np.cumsum(ranges[:, 1] - ranges[:, 0])]
+    total = int(before[-1])
+    count = max(1, min(threads, total // VIEW_PACKET))
+    if count == 1:
+        return [ranges]
+    parts = []
+    for p in range(count):
+        lo, hi = round(p * total / count), round((p + 1) * total / count)
+        first = int(np.searchsorted(before, lo, "right")) - 1  # the row holding position lo
+        last = int(np.searchsorted(before, hi, "left")) - 1  # ... and position hi − 1
+        part = ranges[first : last + 1].copy()
+        part[0, 0] += lo - before[first]
+        part[-1, 1] = ranges[last, 0] + hi - before[last]
+        parts.append(part)
+    return parts
 
 
 def _polydata(parts: dict):

@@ -27,15 +27,14 @@ import numpy as np
 from ..errors import FcvrError
 from ..volume import Volume
 from . import derivatives as d
-from .parallel import map_ordered, packets
+from . import mesh
+from .parallel import map_ordered
 from .tiles import TILE, Tiles
 
-__all__ = ["IsoSurface", "build_surface", "smoothed", "BLOCK"]
+__all__ = ["IsoSurface", "build_surface", "BLOCK"]
 
 #: edge length, in cells, of a work-packet block
 BLOCK = 16
-#: Gaussian kernels are cut at this many σ
-TRUNCATE = 3.0
 
 
 @dataclasses.dataclass
@@ -45,7 +44,9 @@ class IsoSurface:
     Attributes
     ----------
     points, normals : (N, 3) float32
-        Vertex positions (LPS mm) and unit normals n = −∇f/|∇f| (out of the region above iso).
+        Vertex positions (LPS mm) and unit normals n = −∇f/|∇f| (out of the region above iso),
+        numbered in order of first use by the sorted faces (neighbouring faces, neighbouring
+        memory).
     shape : (N, 6) float32
         Geometry tensor S = −P H P/|∇f| (1/mm), components in :data:`derivatives.SYM` order.
     k1, k2 : (N,) float32
@@ -68,12 +69,18 @@ class IsoSurface:
         Normal cone of each block: every vertex normal n has n·axis ≥ cos α.
     sphere_center, sphere_radius : (B, 3), (B,)
         Bounding sphere of each block's vertices.
+    tile_cone_axis, tile_cone_cos, tile_sphere_center, tile_sphere_radius : (T, …)
+        The same for each tile: the second level of the face-cluster hierarchy.
+    tile_block_start : (B + 1,) int64
+        Tiles of block b are ``tile_block_start[b]:tile_block_start[b + 1]``.
+    tile_vertex_start, tile_vertices : (T + 1,) int64, (≈ 1.3 N,) int32
+        Vertices of tile t, each once: ``tile_vertices[tile_vertex_start[t]:…[t + 1]]``.
     suggestive_faces : (S,) int64
         Indices of faces that can carry a suggestive contour in some view (sorted).
     suggestive_block_start : (B + 1,) int64
         Candidates of block b are ``suggestive_faces[suggestive_block_start[b]:…[b + 1]]``.
-    suggestive_vertices : (V,) int64
-        Vertices of those faces.
+    suggestive_tile_start : (T + 1,) int64
+        The same per tile.
     feature_size : float
         ℓ (mm), half the diagonal of the volume's box (the radius the camera frames): the unit of
         the dimensionless suggestive strength D_ŵ κ_r · ℓ², which is then the same for a shape
@@ -102,9 +109,16 @@ class IsoSurface:
     cone_cos: np.ndarray
     sphere_center: np.ndarray
     sphere_radius: np.ndarray
+    tile_cone_axis: np.ndarray
+    tile_cone_cos: np.ndarray
+    tile_sphere_center: np.ndarray
+    tile_sphere_radius: np.ndarray
+    tile_block_start: np.ndarray
+    tile_vertex_start: np.ndarray
+    tile_vertices: np.ndarray
     suggestive_faces: np.ndarray
     suggestive_block_start: np.ndarray
-    suggestive_vertices: np.ndarray
+    suggestive_tile_start: np.ndarray
     feature_size: float
     gradient_median: float
     seconds: float = 0.0
@@ -134,9 +148,16 @@ class IsoSurface:
             cone_cos=f3[:, 0],
             sphere_center=f3,
             sphere_radius=f3[:, 0],
+            tile_cone_axis=f3,
+            tile_cone_cos=f3[:, 0],
+            tile_sphere_center=f3,
+            tile_sphere_radius=f3[:, 0],
+            tile_block_start=np.zeros(1, np.int64),
+            tile_vertex_start=np.zeros(1, np.int64),
+            tile_vertices=np.zeros(0, np.int32),
             suggestive_faces=i0,
             suggestive_block_start=np.zeros(1, np.int64),
-            suggestive_vertices=i0,
+            suggestive_tile_start=np.zeros(1, np.int64),
             feature_size=feature_size,
             gradient_median=1.0,
             empty_reason=reason,
@@ -163,7 +184,7 @@ def _check(volume: Volume, iso: float) -> str:
 
 
 def _mesh(volume: Volume, iso: float, threads: int) -> tuple[np.ndarray, np.ndarray]:
-    """Flying-edges isosurface in index coordinates: points (N, 3) float32, faces (F, 3) int64.
+    """Flying-edges isosurface in index coordinates: points (N, 3) float32, faces (F, 3) int32.
 
     The filter runs on an index-space copy of the geometry (unit spacing, no direction) so that
     each vertex's grid edge can be read off its coordinates. Non-finite voxels are set below the
@@ -190,91 +211,23 @@ def _mesh(volume: Volume, iso: float, threads: int) -> tuple[np.ndarray, np.ndar
     fe.Update()
     out = fe.GetOutput()
     if out.GetNumberOfCells() == 0:
-        return np.zeros((0, 3), np.float32), np.zeros((0, 3), np.int64)
+        return np.zeros((0, 3), np.float32), np.zeros((0, 3), np.int32)
     pts = numpy_support.vtk_to_numpy(out.GetPoints().GetData()).copy()
     conn = numpy_support.vtk_to_numpy(out.GetPolys().GetConnectivityArray())
-    return pts, conn.reshape(-1, 3).astype(np.int64)
+    return pts, conn.reshape(-1, 3).astype(np.int32)
 
 
-def _grid_edges(pts: np.ndarray, dims: tuple[int, int, int]):
-    """Each vertex's grid edge: voxel a (i, j, k), voxel b and the fraction t from a to b."""
-    rounded = np.rint(pts)
-    frac = np.abs(pts - rounded)
-    axis = frac.argmax(axis=1)
-    a = rounded.astype(np.int64)
-    rows = np.arange(len(pts))
-    a[rows, axis] = np.floor(pts[rows, axis]).astype(np.int64)
-    t = pts[rows, axis] - a[rows, axis]
-    b = a.copy()
-    b[rows, axis] = np.minimum(a[rows, axis] + 1, np.asarray(dims)[axis] - 1)
-    return a, b, t.astype(np.float64)
-
-
-def smoothed(volume: Volume, sigma: float, threads: int) -> np.ndarray:
-    """The volume convolved with an isotropic Gaussian of ``sigma`` mm, float32, in z slabs.
-
-    Second derivatives of raw scanner data are dominated by noise and quantisation (uint8 data
-    has curvature at every voxel); measuring them at scale σ, as Kindlmann et al. (2003) do with
-    their reconstruction kernels, keeps the zeros of κ_r on the shapes rather than on the noise.
-    The slabs overlap by the kernel's reach, so the result does not depend on ``threads``.
-    NaN voxels spread NaN over the kernel's reach; those derivatives are masked downstream.
-    """
-    from scipy.ndimage import gaussian_filter
-
-    array = volume.array.astype(np.float32, copy=False)
-    if sigma <= 0:
-        return array
-    sigmas = [sigma / s for s in reversed(volume.spacing)]  # array axes are (k, j, i)
-    reach = int(np.ceil(TRUNCATE * sigmas[0]))
-    out = np.empty(array.shape, np.float32)
-
-    def slab(span: tuple[int, int]) -> None:
-        lo, hi = max(span[0] - reach, 0), min(span[1] + reach, array.shape[0])
-        part = gaussian_filter(array[lo:hi], sigmas, truncate=TRUNCATE, mode="nearest")
-        out[span[0] : span[1]] = part[span[0] - lo : span[1] - lo]
-
-    map_ordered(slab, packets(array.shape[0], threads, min_size=16), threads)
-    return out
-
-
-def _vertex_geometry(
-    volume: Volume, field: np.ndarray, pts: np.ndarray, threads: int, min_gradient: float
-):
-    """Normals, geometry tensors, principal curvatures, |∇f| and validity at the vertices, in
-    threaded packets."""
-    flat = field.reshape(-1)
-    dims = volume.dimensions
-    m = d.world_matrix(volume.spacing, volume.direction)
-
-    def packet(span: tuple[int, int]):
-        p = pts[span[0] : span[1]]
-        a, b, t = _grid_edges(p, dims)
-        ga, ha = d.index_derivatives(flat, dims, a)
-        gb, hb = d.index_derivatives(flat, dims, b)
-        g = ga + t[:, None] * (gb - ga)
-        h = ha + t[:, None] * (hb - ha)
-        g, h = d.to_world(g, h, m)
-        n, s, gmag, valid = d.geometry_tensor(g, h, min_gradient)
-        s = s.astype(np.float32)
-        k1, k2 = (k.astype(np.float32) for k in d.principal_curvatures(s.astype(np.float64)))
-        return n.astype(np.float32), s, k1, k2, gmag.astype(np.float32), valid
-
-    parts = map_ordered(packet, packets(len(pts), threads, min_size=16384), threads)
-    return [np.concatenate(x) for x in zip(*parts)]
-
-
-def _blocks(surface_cells: np.ndarray) -> tuple[np.ndarray, np.ndarray, Tiles]:
+def _blocks(cells: np.ndarray) -> tuple[np.ndarray, np.ndarray, Tiles]:
     """Stable order of faces by block and, within a block, by tile; the block boundaries and
     the tiles."""
     per = BLOCK // TILE
-    blk = surface_cells // BLOCK
+    blk = cells // BLOCK
     dims = blk.max(axis=0) + 1
-    local = (surface_cells % BLOCK) // TILE
+    local = (cells % BLOCK) // TILE
     key = (blk[:, 0] + dims[0] * (blk[:, 1] + dims[1] * blk[:, 2])) * per**3 + (
         local[:, 0] + per * (local[:, 1] + per * local[:, 2])
     )
-    order = np.argsort(key, kind="stable")
-    key = key[order]
+    order, key = mesh.counting_order(key, int(np.prod(dims)) * per**3)
     tile_first = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
     block_key, local_key = np.divmod(key[tile_first], per**3)
     new_block = np.r_[True, block_key[1:] != block_key[:-1]]
@@ -288,61 +241,13 @@ def _blocks(surface_cells: np.ndarray) -> tuple[np.ndarray, np.ndarray, Tiles]:
     return order, start, tiles
 
 
-def _block_bounds(points, normals, faces, start):
-    """Per block: normal cone (axis, cos α) and bounding sphere of the face corners."""
-    corners = faces.reshape(-1)
-    bstart = 3 * start[:-1]
-    count = np.diff(3 * start).astype(np.float32)
-    nrm, pos = normals[corners], points[corners]
-    which = np.repeat(np.arange(len(bstart)), np.diff(3 * start))
-    axis = np.add.reduceat(nrm, bstart, axis=0, dtype=np.float64)
-    length = np.sqrt((axis * axis).sum(axis=1))
-    round_cone = length > 1e-6 * count
-    axis = np.where(round_cone[:, None], axis / np.maximum(length, 1e-12)[:, None], [1.0, 0, 0])
-    ax = axis.astype(np.float32)[which]
-    dots = nrm[:, 0] * ax[:, 0] + nrm[:, 1] * ax[:, 1] + nrm[:, 2] * ax[:, 2]
-    cos = np.where(round_cone, np.clip(np.minimum.reduceat(dots, bstart), -1.0, 1.0), -1.0)
-    center = np.add.reduceat(pos, bstart, axis=0, dtype=np.float64) / count[:, None]
-    rel = pos - center.astype(np.float32)[which]
-    far = np.maximum.reduceat(rel[:, 0] ** 2 + rel[:, 1] ** 2 + rel[:, 2] ** 2, bstart)
-    return axis, cos.astype(np.float64), center, np.sqrt(far.astype(np.float64)) + 1e-4
-
-
-def _edges(faces: np.ndarray, n_vertices: int):
-    """Unique mesh edges (a < b), the edge of each triangle side (j → j + 1) and the two
-    triangles of each edge."""
-    a = faces.astype(np.int64)
-    b = np.roll(a, -1, axis=1)
-    key = (np.minimum(a, b) * n_vertices + np.maximum(a, b)).reshape(-1)
-    order = np.argsort(key)
-    sorted_key = key[order]
-    new = np.r_[True, sorted_key[1:] != sorted_key[:-1]]
-    edge = np.cumsum(new) - 1
-    ids = np.empty(len(key), np.int64)
-    ids[order] = edge
-    uniq = sorted_key[new]
-    edges = np.stack([uniq // n_vertices, uniq % n_vertices], axis=1).astype(np.int32)
-    first = np.flatnonzero(new)
-    second = np.minimum(first + 1, len(key) - 1)
-    second = np.where(edge[second] == edge[first], second, first)
-    edge_faces = np.stack([order[first] // 3, order[second] // 3], axis=1).astype(np.int32)
-    return edges, ids.reshape(-1, 3).astype(np.int32), edge_faces
-
-
-def _vertices_of(faces: np.ndarray, n_vertices: int) -> np.ndarray:
-    """Sorted indices of the vertices ``faces`` use."""
-    used = np.zeros(n_vertices, bool)
-    used[faces.reshape(-1)] = True
-    return np.flatnonzero(used)
-
-
 def build_surface(
     volume: Volume, iso: float, threads: int, sigma: float | None = None
 ) -> IsoSurface:
     """Run the view-independent stage for ``volume`` at ``iso`` with ``threads`` threads.
 
     The isosurface is that of the data itself (the one the renderer shows); its derivatives are
-    measured at scale ``sigma`` mm (see :func:`smoothed`; default: the finest voxel spacing,
+    measured at scale ``sigma`` mm (see :mod:`.derivatives`; default: the finest voxel spacing,
     0: raw central differences).
 
     Raises :class:`FcvrError` for a volume thinner than 3 samples or a non-finite isovalue;
@@ -366,25 +271,44 @@ def build_surface(
     lo, hi = volume.value_range
     min_gradient = 1e-6 * (hi - lo) / max(volume.spacing)
     sigma = min(volume.spacing) if sigma is None else float(sigma)
-    field = smoothed(volume, sigma, threads)
-    normals, shape, k1, k2, gmag, valid = _vertex_geometry(
-        volume, field, pts, threads, min_gradient
+    normals, shape, k1, k2, gmag, valid = d.vertex_geometry(
+        volume.array, volume.spacing, volume.direction, pts, sigma, min_gradient,
+        lambda fn, items: map_ordered(fn, items, threads),
     )
-    faces = faces[valid[faces].all(axis=1)]
+    faces = mesh.valid_faces(faces, valid)
     if len(faces) == 0:
         return IsoSurface.empty(feature, f"the isosurface at {iso:g} has no defined normal")
-    cells = np.clip(
-        np.floor(pts[faces].mean(axis=1)).astype(np.int64), 0, np.asarray(volume.dimensions) - 2
+    dims = np.asarray(volume.dimensions, np.int64)
+    order, start, tiles = _blocks(mesh.face_cells(pts, faces, dims))
+    faces, used = mesh.renumber(faces[order], len(pts))
+    points = mesh.to_world(
+        pts[used], np.asarray(volume.origin, float), np.asarray(volume.spacing, float),
+        np.asarray(volume.direction, float),
     )
-    order, start, tiles = _blocks(cells)
-    faces = faces[order].astype(np.int32)
-    points = volume.index_to_world(pts).astype(np.float32)
-    cone_axis, cone_cos, center, radius = _block_bounds(points, normals, faces, start)
-    convex, concave = k2 >= 0, k1 < 0
-    hyperbolic = ~(convex[faces].all(axis=1) | concave[faces].all(axis=1))
-    sfaces = np.flatnonzero(hyperbolic)
-    used = _vertices_of(faces, len(points))
-    edges, face_edges, edge_faces = _edges(faces, len(points))
+    del pts
+    normals, shape, k1, k2, gmag = (x[used] for x in (normals, shape, k1, k2, gmag))
+
+    def bounded():
+        return mesh.bounds(points, normals, faces, start), mesh.bounds(
+            points, normals, faces, tiles.start
+        )
+
+    def median() -> float:
+        return float(np.median(gmag)) or 1.0
+
+    # the independent passes side by side (each is one sequential kernel or numpy call)
+    tasks = (
+        bounded,
+        lambda: mesh.edges(faces, len(points)),
+        lambda: mesh.cluster_vertices(faces, tiles.start, len(points)),
+        median,
+        lambda: mesh.hyperbolic_faces(faces, k1, k2),
+    )
+    (block_bounds, tile_bounds), edge_table, tile_vertices, gmed, sfaces = map_ordered(
+        lambda task: task(), tasks, threads
+    )
+    edges, face_edges, edge_faces = edge_table
+    cone_axis, cone_cos, center, radius = block_bounds
     return IsoSurface(
         points=points,
         normals=normals,
@@ -402,10 +326,17 @@ def build_surface(
         cone_cos=cone_cos,
         sphere_center=center,
         sphere_radius=radius,
+        tile_cone_axis=tile_bounds[0],
+        tile_cone_cos=tile_bounds[1],
+        tile_sphere_center=tile_bounds[2],
+        tile_sphere_radius=tile_bounds[3],
+        tile_block_start=np.searchsorted(tiles.block, np.arange(len(start))).astype(np.int64),
+        tile_vertex_start=tile_vertices[0],
+        tile_vertices=tile_vertices[1],
         suggestive_faces=sfaces,
         suggestive_block_start=np.searchsorted(sfaces, start),
-        suggestive_vertices=_vertices_of(faces[sfaces], len(points)),
+        suggestive_tile_start=np.searchsorted(sfaces, tiles.start),
         feature_size=feature,
-        gradient_median=float(np.median(gmag[used])) or 1.0,
+        gradient_median=gmed,
         seconds=time.perf_counter() - t0,
     )

@@ -1,25 +1,26 @@
-"""The eye of a view and the per-vertex view functions: n·v and the radial curvature κ_r.
+"""The eye of a view, and which face clusters can hold lines for it.
 
 DeCarlo et al. (2003): v is the unit vector from a surface point towards the eye (a constant, the
 reversed view direction, for a parallel projection), w = v − (n·v) n its projection on the tangent
-plane, and κ_r = wᵀ S w / |w|² the normal curvature along w (the radial curvature).
+plane, and κ_r = wᵀ S w / |w|² the normal curvature along w (the radial curvature); the compiled
+per-vertex functions are in :mod:`.crossings`.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
 from ..camera import Camera, ViewGeometry, volume_view
 from ..errors import FcvrError
 from ..volume import Volume
+from .jit import inline, kernel
 from .surface import IsoSurface
 
-__all__ = ["Eye", "eye_of", "dot", "view_vectors", "radial_curvature", "block_visibility"]
+__all__ = ["Eye", "eye_of", "cluster_visibility"]
 
-#: |w|² below which the view is along the normal and the radial direction is undefined
-W2_MIN = 1e-10
 #: angular slack (radians) of the block cull, far above float32 rounding of the normals
 CULL_MARGIN = 1e-3
 
@@ -64,63 +65,64 @@ def eye_of(camera, volume: Volume) -> Eye:
     return Eye(position, (focal - position) / gap, parallel)
 
 
-def dot(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """Row-wise dot product of (n, 3) arrays (faster than a reduction over the short axis)."""
-    return x[:, 0] * y[:, 0] + x[:, 1] * y[:, 1] + x[:, 2] * y[:, 2]
+@inline
+def _cone_test(axis, cos_a, center, radius, e, sp, cos_m, sin_m):
+    """(can n·v change sign, can n·v be > 0) over a cluster whose normals lie within α of
+    ``axis`` (cos α = ``cos_a``) and whose vertices lie in the sphere (``center``, ``radius``).
 
-
-def view_vectors(eye: Eye, points: np.ndarray) -> np.ndarray:
-    """Unit vectors v from ``points`` (n, 3) towards the eye, float32."""
-    if eye.parallel:
-        return np.broadcast_to((-eye.direction).astype(np.float32), points.shape)
-    v = eye.position.astype(np.float32) - points
-    return v / np.sqrt(dot(v, v))[:, None]
-
-
-def radial_curvature(
-    v: np.ndarray, n: np.ndarray, s: np.ndarray, mean: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """κ_r = wᵀ S w / |w|² and n·v for view vectors ``v``, normals ``n``, tensors ``s`` (6 comps).
-
-    Where the view is along the normal (|w|² < :data:`W2_MIN`) the radial direction is undefined
-    and κ_r is set to the mean curvature ``mean``, a value between κ2 and κ1 like any κ_r, so that
-    it can create no zero crossing on a face that could not have one for some view.
+    Every view vector lies within β of the direction from the sphere to the eye (sin β =
+    r/distance; β = 0 in parallel), so the angle between n and v lies within γ ± s, s = α + β +
+    margin, γ the angle between the axis and that direction (triangle inequality on the unit
+    sphere). The cluster is all front-facing when γ + s < π/2 and all back-facing when
+    γ − s > π/2; both are tested on cosines (cos(γ ± s) from the sums), with no inverse
+    trigonometry. Conservative: a cone wider than a hemisphere, or an eye inside the sphere,
+    decides nothing.
     """
-    nv = dot(v, n)
-    w = v - nv[:, None] * n
-    ww = dot(w, w)
-    wsw = (
-        s[:, 0] * w[:, 0] ** 2
-        + s[:, 1] * w[:, 1] ** 2
-        + s[:, 2] * w[:, 2] ** 2
-        + 2
-        * (s[:, 3] * w[:, 0] * w[:, 1] + s[:, 4] * w[:, 0] * w[:, 2] + s[:, 5] * w[:, 1] * w[:, 2])
+    rx, ry, rz = e[0] - sp * center[0], e[1] - sp * center[1], e[2] - sp * center[2]
+    dist = math.sqrt(rx * rx + ry * ry + rz * rz)
+    if cos_a <= 0 or dist <= sp * radius or dist == 0:
+        return True, True
+    sin_b = sp * radius / dist
+    cos_b = math.sqrt(1 - sin_b * sin_b)
+    sin_a = math.sqrt(max(1 - cos_a * cos_a, 0.0))
+    cos_ab, sin_ab = cos_a * cos_b - sin_a * sin_b, sin_a * cos_b + cos_a * sin_b
+    cos_s = cos_ab * cos_m - sin_ab * sin_m
+    if cos_s <= 0:
+        return True, True
+    sin_s = math.sqrt(max(1 - cos_s * cos_s, 0.0))
+    cos_g = min(max((axis[0] * rx + axis[1] * ry + axis[2] * rz) / dist, -1.0), 1.0)
+    sin_g = math.sqrt(max(1 - cos_g * cos_g, 0.0))
+    front = cos_g * cos_s - sin_g * sin_s > 0
+    back = cos_g * cos_s + sin_g * sin_s < 0
+    return not (front or back), not back
+
+
+@kernel
+def _cull(b_axis, b_cos, b_center, b_radius, tile_block_start, t_axis, t_cos, t_center, t_radius,
+          e, sp, margin, contour, front):
+    """Blocks first, then the tiles of the blocks that decide nothing."""
+    cos_m, sin_m = math.cos(margin), math.sin(margin)
+    for b in range(len(b_cos)):
+        c, f = _cone_test(b_axis[b], b_cos[b], b_center[b], b_radius[b], e, sp, cos_m, sin_m)
+        for t in range(tile_block_start[b], tile_block_start[b + 1]):
+            if c:
+                contour[t], front[t] = _cone_test(
+                    t_axis[t], t_cos[t], t_center[t], t_radius[t], e, sp, cos_m, sin_m
+                )
+            else:
+                contour[t], front[t] = False, f
+
+
+def cluster_visibility(surface: IsoSurface, e: np.ndarray, sp: float):
+    """Per tile: can n·v change sign in it (contours), and can n·v be > 0 in it (suggestive),
+    from the normal cones and bounding spheres of the two levels of face clusters (blocks, then
+    their tiles); (e, sp) is the eye as in :func:`.crossings.toward_eye`. Exact: a cluster is
+    skipped only when no face in it can hold the line."""
+    count = surface.tiles.count
+    contour, front = np.empty(count, np.bool_), np.empty(count, np.bool_)
+    _cull(
+        surface.cone_axis, surface.cone_cos, surface.sphere_center, surface.sphere_radius,
+        surface.tile_block_start, surface.tile_cone_axis, surface.tile_cone_cos,
+        surface.tile_sphere_center, surface.tile_sphere_radius, e, sp, CULL_MARGIN, contour, front,
     )
-    ok = ww > W2_MIN
-    return np.where(ok, wsw / np.where(ok, ww, 1), mean), nv
-
-
-def block_visibility(surface: IsoSurface, eye: Eye) -> tuple[np.ndarray, np.ndarray]:
-    """Per block: can n·v change sign in it (contours), and can n·v be > 0 in it (suggestive).
-
-    With every normal within α of the cone axis and every view vector within β of the direction
-    from the block's bounding sphere to the eye (β = asin(r/distance); 0 in parallel), the angle
-    between n and v lies within γ ± (α + β), γ being the angle between the axis and that
-    direction (triangle inequality on the unit sphere). Blocks entirely on one side of 90° are
-    skipped; the test is conservative, so culling never changes the result.
-    """
-    if eye.parallel:
-        toward = np.broadcast_to(-eye.direction, surface.sphere_center.shape)
-        beta = np.zeros(surface.n_blocks)
-        inside = np.zeros(surface.n_blocks, bool)
-    else:
-        rel = eye.position - surface.sphere_center
-        dist = np.linalg.norm(rel, axis=1)
-        inside = dist <= surface.sphere_radius
-        toward = rel / np.maximum(dist, 1e-12)[:, None]
-        beta = np.arcsin(np.clip(surface.sphere_radius / np.maximum(dist, 1e-12), 0.0, 1.0))
-    gamma = np.arccos(np.clip((surface.cone_axis * toward).sum(axis=1), -1.0, 1.0))
-    spread = np.arccos(np.clip(surface.cone_cos, -1.0, 1.0)) + beta + CULL_MARGIN
-    front = ~inside & (gamma + spread < np.pi / 2)
-    back = ~inside & (gamma - spread > np.pi / 2)
-    return ~(front | back), ~back
+    return contour, front

@@ -1,0 +1,63 @@
+"""The project's one numba convention for compiled, GIL-free kernels.
+
+Every kernel of the line extractor is ``@kernel``: compiled once per argument types, ``nogil``
+so that the extractor's own thread pool (:mod:`.parallel`) runs kernels truly in parallel —
+numba's ``prange`` would bring a second thread pool and make the result's order depend on its
+scheduling — and ``cache=True`` so that a later process loads the machine code from
+``__pycache__`` instead of compiling it again. No ``fastmath``: a reassociated sum could differ
+between two calls and break bitwise determinism.
+
+Compiling every kernel costs seconds on a cold cache (BENCHMARKS.md reports it); :func:`warm_up`
+does it on a tiny surface, which the window runs on a worker thread at start-up so that the
+first lines never wait for the compiler on the GUI thread.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+
+import numba
+
+__all__ = ["kernel", "inline", "warm_up"]
+
+#: a top-level kernel: GIL released, machine code cached on disk
+kernel = numba.njit(cache=True, nogil=True, error_model="numpy")
+#: a small helper called by kernels (LLVM inlines it into them)
+inline = numba.njit(cache=True, nogil=True, error_model="numpy")
+
+
+_WARM = threading.Lock()
+_warm_seconds: list[float] = []
+
+
+def warm_up() -> float:
+    """Compile (or load from the on-disk cache) every line kernel, once per process; return the
+    seconds the first call took (later calls, and calls made while another thread compiles,
+    wait for it and return the same).
+
+    Runs a whole extraction, both kinds and both modes, on a small torus.
+    """
+    with _WARM:
+        if not _warm_seconds:
+            _warm_seconds.append(_compile_all())
+    return _warm_seconds[0]
+
+
+def _compile_all() -> float:
+    import numpy as np
+
+    from ..camera import Camera
+    from ..volume import Volume
+    from .extract import LineExtractor
+
+    t0 = time.perf_counter()
+    axis = np.arange(20, dtype=np.float32) - 9.5
+    x, y, z = np.meshgrid(axis, axis, axis, indexing="ij")
+    field = 3.0 - np.hypot(np.hypot(x, y) - 5.0, z)
+    volume = Volume.from_array(field.astype(np.float32), order="xyz")
+    ex = LineExtractor(volume, 0.0, threads=1)
+    ex.extract(Camera(azimuth=30, elevation=20))
+    ex.extract(Camera(azimuth=32, elevation=20), mode="interactive")
+    ex.extract(Camera(azimuth=32, elevation=20, parallel=True))
+    return time.perf_counter() - t0
