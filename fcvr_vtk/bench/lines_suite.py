@@ -1,8 +1,10 @@
-"""Benchmark ``lines``: the object-space line extractor (issue 4).
+"""Benchmark ``lines``: the object-space line extractor (issues 4 and 12).
 
 - view-independent stage time, per-view time of contours, suggestive contours and both (full and
-  interactive mode), peak memory, on synthetic tori (64³, 128³, 256³), the classic engine and
-  aneurism, and an abdominal CT;
+  interactive mode), the share of faces a view visits (face-cluster hierarchy), peak memory, on
+  synthetic tori (64³, 128³, 256³), the classic engine and aneurism, an abdominal CT, an MR head
+  and a full-size 512×512×275 chest CT;
+- numba's compile time, cold and from the on-disk cache;
 - thread scaling 1 → 2 threads of both stages;
 - interactive against full mode along a camera path: time against missed length (the share of
   full-mode line length farther than one voxel from every interactive-mode line);
@@ -13,9 +15,8 @@
 from __future__ import annotations
 
 import statistics
+import tempfile
 import time
-import tracemalloc
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -24,25 +25,33 @@ from ..camera import Camera, volume_view
 from ..lines import CONTOUR, KINDS, SUGGESTIVE, LineExtractor
 from ..lines.compare import missed_fraction
 from ..lines.extract import MIN_ANGLE_DEG, MIN_STRENGTH, _polydata, tiles_of
+from ..lines.jit import warm_up
 from ..lines.tiles import RING_DEG, TILE
 from ..lines.view import eye_of
 from ..volume import Volume
 from .lines_reference import reference_lines, smoothed
+from .lines_process import compile_seconds, peak_memory
 from .load_suite import shared_data
 from .result import Plot, Series, SuiteResult, Table
 
-#: (name, file under ../shared/data, isovalue)
+#: (name, file under ../shared/data, isovalue; None: the opening scene's)
 SHARED = (
     ("engine", "classic/engine.vti", 180.0),
     ("aneurism", "classic/aneurism.vti", 80.0),
     ("ct-abdomen", "ct-abdomen-nifti/example_ct.nii.gz", 220.0),
+    ("mr-head", "mr-head-nifti-with-masks/MR.nii.gz", None),
+    (FULL_CT := "ct-chest 512", "ct-chest-512-dicom", 220.0),
 )
 VIEWS = 8
 STEP_DEG = 3.0
 PATH_STEPS_DEG = (2.0, 5.0, 10.0)
+#: issue 12's goals: per view (both kinds, full) on a ~4 M-face and on a ~0.6 M-face surface,
+#: the view-independent stage and the thread scaling on the full-size CT, peak memory
 GOAL_VIEW_MS = 50.0
-GOAL_VI_S = 1.5
-GOAL_SCALING = 1.6
+GOAL_VIEW_SMALL_MS = 15.0
+GOAL_VI_S = 2.0
+GOAL_SCALING = 1.7
+GOAL_MEMORY = "4 × volume + 300 MB"
 THRESHOLDS = (MIN_ANGLE_DEG, MIN_STRENGTH)
 
 
@@ -54,15 +63,18 @@ def torus_volume(n: int, major: float, minor: float) -> Volume:
     return Volume.from_array(field.astype(np.float32), origin=[axis[0]] * 3, order="xyz")
 
 
-def _datasets(quick: bool) -> list[tuple[str, Volume, float]]:
+def _datasets(quick: bool) -> list[tuple[str, Volume, float, Path | None]]:
+    from ..initial_scene import initial_scene
     from ..io import load
 
     sizes = (64, 128) if quick else (64, 128, 256)
-    out = [(f"torus {n}³", torus_volume(n, 0.28 * n, 0.12 * n), 0.0) for n in sizes]
+    out = [(f"torus {n}³", torus_volume(n, 0.28 * n, 0.12 * n), 0.0, None) for n in sizes]
     for name, rel, iso in SHARED[:1] if quick else SHARED:
         path = Path(shared_data()) / rel
         if path.exists():
-            out.append((name, load(path), iso))
+            volume = load(path)
+            iso = initial_scene(volume).focus.iso if iso is None else iso
+            out.append((name, volume, float(iso), path))
     return out
 
 
@@ -70,62 +82,78 @@ def _path(step: float, count: int = VIEWS) -> list[Camera]:
     return [Camera(azimuth=30 + i * step, elevation=20) for i in range(count)]
 
 
-def _view_ms(ex: LineExtractor, kinds, mode: str = "full", threads: int | None = None) -> float:
-    """Median per-view milliseconds along the camera path (interactive: seeded frame by frame)."""
+def _view_ms(
+    ex: LineExtractor, kinds, mode: str = "full", threads: int | None = None
+) -> tuple[float, float]:
+    """Median per-view milliseconds along the camera path (interactive: seeded frame by frame)
+    and the median share of the surface's faces a view visited."""
     follow = ex.clone()
-    times = []
+    times, visited = [], []
     for camera in _path(STEP_DEG):
         follow.extract(camera, kinds, mode, threads=threads)
         times.append(follow.timings["view_dependent_s"])
-    return 1000 * statistics.median(times)
-
-
-def _peak_mb(volume: Volume, iso: float) -> tuple[float, float]:
-    """Peak numpy memory (MB) of the view-independent stage and of one full view."""
-    tracemalloc.start()
-    ex = LineExtractor(volume, iso)
-    assert ex.surface is not None  # the view-independent stage, computed here
-    stage = tracemalloc.get_traced_memory()[1]
-    tracemalloc.reset_peak()
-    before = tracemalloc.get_traced_memory()[0]
-    ex.extract(_path(STEP_DEG)[0])
-    view = tracemalloc.get_traced_memory()[1] - before
-    tracemalloc.stop()
-    return stage / 2**20, view / 2**20
+        visited.append(follow.timings["faces_visited"])
+    return 1000 * statistics.median(times), statistics.median(visited)
 
 
 def _stages(data) -> Table:
     rows = []
-    for name, volume, iso in data:
+    for name, volume, iso, path in data:
         ex = LineExtractor(volume, iso)
         surface = ex.surface
         lines = ex.extract(_path(STEP_DEG)[0])
-        stage_mb, view_mb = _peak_mb(volume, iso)
         kinds = np.asarray(lines.cell_data["kind"])
-        rows.append(
-            {
-                "dataset": name,
-                "dims": "×".join(map(str, volume.dimensions)),
-                "iso": iso,
-                "faces": len(surface.faces),
-                "view-indep. s": surface.seconds,
-                "contours ms": _view_ms(ex, ("contours",)),
-                "suggestive ms": _view_ms(ex, ("suggestive",)),
-                "both ms": _view_ms(ex, KINDS),
-                "both interactive ms": _view_ms(ex, KINDS, "interactive"),
-                "polylines c/s": f"{(kinds == CONTOUR).sum()}/{(kinds == SUGGESTIVE).sum()}",
-                "peak MB stage/view": f"{stage_mb:.0f}/{view_mb:.0f}",
-            }
-        )
+        both, visited = _view_ms(ex, KINDS)
+        row = {
+            "dataset": name,
+            "dims": "×".join(map(str, volume.dimensions)),
+            "iso": iso,
+            "faces": len(surface.faces),
+            "view-indep. s": surface.seconds,
+            "contours ms": _view_ms(ex, ("contours",))[0],
+            "suggestive ms": _view_ms(ex, ("suggestive",))[0],
+            "both ms": both,
+            "faces visited %": 100 * visited,
+            "both interactive ms": _view_ms(ex, KINDS, "interactive")[0],
+            "polylines c/s": f"{(kinds == CONTOUR).sum()}/{(kinds == SUGGESTIVE).sum()}",
+        }
+        if path is not None:
+            memory = peak_memory(str(path), iso)
+            budget = 4 * memory["volume_bytes"] + 300 * 2**20
+            row["peak MB"] = memory["peak_bytes"] / 2**20
+            row["memory goal MB"] = budget / 2**20
+        else:
+            row["peak MB"] = row["memory goal MB"] = "—"
+        rows.append(row)
     return Table(
         "Stage times (2 threads)",
         list(rows[0]),
         rows,
         note=(
-            f"Median over {VIEWS} views {STEP_DEG:g}° apart (elevation 20°). Goals: "
-            f"view-independent ≤ {GOAL_VI_S} s, both kinds full ≤ {GOAL_VIEW_MS:g} ms per view "
-            "for a 256³ isosurface. Peak MB: numpy allocations of the stage (tracemalloc), "
-            "beyond the volume."
+            f"Median over {VIEWS} views {STEP_DEG:g}° apart (elevation 20°). Goals (issue 12): "
+            f"both kinds full ≤ {GOAL_VIEW_MS:g} ms per view on the ~4 M-face CT surface and "
+            f"≤ {GOAL_VIEW_SMALL_MS:g} ms on ~0.6 M faces; view-independent ≤ {GOAL_VI_S:g} s on "
+            f"the full-size CT; peak memory ≤ {GOAL_MEMORY}. Faces visited: the faces of the "
+            "tiles the face-cluster hierarchy (normal cones of blocks, then of their tiles) "
+            "cannot rule out, per kind, as a share of all faces. Peak MB: the peak resident "
+            "memory of both stages and one view in a fresh process (VmHWM), beyond the loaded "
+            "volume and the compiled kernels."
+        ),
+    )
+
+
+def _compile_table() -> Table:
+    with tempfile.TemporaryDirectory() as cache:
+        cold, warm = compile_seconds(cache)
+    return Table(
+        "numba compile time",
+        ["first call, empty cache s", "first call, cached s"],
+        [{"first call, empty cache s": cold, "first call, cached s": warm}],
+        note=(
+            "fcvr_vtk.lines.jit.warm_up (every kernel, one extraction on a small torus) in a "
+            "fresh process, NUMBA_CACHE_DIR pointing at an empty folder, then again with the "
+            "cache that run wrote. The window runs it on a worker thread at start-up, and the "
+            "surface builder waits for it, so the GUI thread never compiles."
         ),
     )
 
@@ -146,7 +174,7 @@ def _interleaved(run, rounds: int = 3) -> dict[int, tuple[float, float]]:
 
 def _scaling(data) -> Table:
     rows = []
-    for name, volume, iso in data:
+    for name, volume, iso, *_ in data:
         stage = _interleaved(
             lambda t, v=volume, i=iso: LineExtractor(v, i, threads=t).surface, rounds=3
         )
@@ -185,10 +213,10 @@ def _scaling(data) -> Table:
 
 def _interactive(data) -> tuple[Table, Plot]:
     rows, series = [], []
-    for name, volume, iso in data:
+    for name, volume, iso, *_ in data:
         ex = LineExtractor(volume, iso)
         voxel = float(np.mean(volume.spacing))
-        xs, ys = [0.0], [_view_ms(ex, KINDS)]
+        xs, ys = [0.0], [_view_ms(ex, KINDS)[0]]
         for step in PATH_STEPS_DEG:
             follow = ex.clone()
             cameras = _path(step)
@@ -292,7 +320,7 @@ def _soup(segments: dict[str, np.ndarray]):
 
 def _reference(data) -> Table:
     rows = []
-    for name, volume, iso in data:
+    for name, volume, iso, *_ in data:
         ex = LineExtractor(volume, iso, threads=1)
         camera = _path(STEP_DEG)[0]
         t0 = time.perf_counter()
@@ -331,8 +359,12 @@ def _reference(data) -> Table:
 
 
 def run(quick: bool = False) -> SuiteResult:
+    import os
+
+    load_before = os.getloadavg()
+    compile_table = _compile_table()
     data = _datasets(quick)
-    LineExtractor(torus_volume(16, 4.5, 2.0), 0.0).extract(Camera())  # warm up imports and VTK
+    warm_up()
     stages = _stages(data)
     scaling = _scaling(data)
     interactive, plot = _interactive(data)
@@ -343,11 +375,18 @@ def run(quick: bool = False) -> SuiteResult:
     if not quick and head.exists():
         small.append(("ct-head", load(head), 500.0))
     reference = _reference(small)
-    big = [r for r in stages.rows if r["dataset"] == "torus 256³"]
+    load_after = os.getloadavg()
+    full = [r for r in stages.rows if r["dataset"] == FULL_CT]
     summary = (
-        f"Per view, both kinds, full mode: {big[0]['both ms']:.0f} ms on the 256³ torus"
-        if big
-        else "Quick run"
+        f"Full-size chest CT ({full[0]['faces'] / 1e6:.2f} M faces): view-independent "
+        f"{full[0]['view-indep. s']:.2f} s, per view (both kinds, full) {full[0]['both ms']:.0f} ms, "
+        f"{full[0]['faces visited %']:.0f} % of the faces visited"
+        if full
+        else "Quick run (no full-size CT)"
     )
-    tables = [stages, scaling, interactive, reference]
+    summary += (
+        f". Machine load (1-min average, other users included) {load_before[0]:.1f} at the start,"
+        f" {load_after[0]:.1f} at the end, on {os.cpu_count()} CPUs"
+    )
+    tables = [stages, scaling, compile_table, interactive, reference]
     return SuiteResult("lines", summary, tables, [plot])

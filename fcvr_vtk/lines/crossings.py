@@ -86,23 +86,24 @@ def radial(points, normals, shape, k1, k2, v, e, sp):
     nd = nx * x + ny * y + nz * z
     wx, wy, wz = x - nd * nx, y - nd * ny, z - nd * nz
     ww = wx * wx + wy * wy + wz * wz
-    if ww <= W2_MIN * (x * x + y * y + z * z):
-        return (np.float64(k1[v]) + np.float64(k2[v])) / 2
     wsw = (
         shape[v, 0] * wx * wx
         + shape[v, 1] * wy * wy
         + shape[v, 2] * wz * wz
         + 2 * (shape[v, 3] * wx * wy + shape[v, 4] * wx * wz + shape[v, 5] * wy * wz)
     )
-    return wsw / ww
+    defined = ww > W2_MIN * (x * x + y * y + z * z)
+    # one return: an early return in a numba-inlined helper costs its callers ~50 ns a call
+    return wsw / ww if defined else (np.float64(k1[v]) + np.float64(k2[v])) / 2
 
 
 @kernel
 def vertex_signs(kind, tiles, tile_vertex_start, tile_vertices, points, normals, shape, k1, k2,
-                 e, sp, near_min, positive, near):
+                 e, sp, near_min, positive, near, values, stamp, view_id):
     """φ ≥ 0 (``positive``) at the vertices of ``tiles`` and, for suggestive contours, n·v ≥
-    ``near_min`` (``near``, the cheap front-facing pre-test). A vertex shared by two tiles is
-    written twice with the same value."""
+    ``near_min`` (``near``, the cheap front-facing pre-test), κ_r itself (float32, ``values``)
+    and ``view_id`` in ``stamp`` (so that the crossing points read κ_r where it was computed).
+    A vertex shared by two tiles is written twice with the same values."""
     for q in range(len(tiles)):
         t = tiles[q]
         for i in range(tile_vertex_start[t], tile_vertex_start[t + 1]):
@@ -110,7 +111,10 @@ def vertex_signs(kind, tiles, tile_vertex_start, tile_vertices, points, normals,
             if kind == CONTOUR:
                 positive[v] = facing_sign(points, normals, v, e, sp) >= 0
             else:
-                positive[v] = radial(points, normals, shape, k1, k2, v, e, sp) >= 0
+                kr = np.float32(radial(points, normals, shape, k1, k2, v, e, sp))
+                values[v] = kr
+                stamp[v] = view_id
+                positive[v] = kr >= 0
                 near[v] = facing(points, normals, v, e, sp) >= near_min
 
 
@@ -203,11 +207,12 @@ def _lerp(values, a, b, t):
 
 
 @inline
-def _face_gradient(faces, f, points, normals, shape, k1, k2, e, sp, wx, wy, wz):
-    """(A ∇κ_r)·ŵ and the area A of triangle ``f``, κ_r linear on it: for unit normal N̂ and
-    edges e_i opposite vertex i, A ∇φ = Σ_i φ_i N̂ × e_i / 2. Weighting by A makes a sum over
-    the triangles around a point the area-weighted mean of their gradients, in which
-    near-degenerate slivers (whose gradient is ill-conditioned) count for almost nothing."""
+def _face_gradient(faces, f, points, phi, wx, wy, wz):
+    """(A ∇φ)·ŵ and the area A of triangle ``f``, φ (its three vertex values) linear on it: for
+    unit normal N̂ and edges e_i opposite vertex i, A ∇φ = Σ_i φ_i N̂ × e_i / 2. Weighting by A
+    makes a sum over the triangles around a point the area-weighted mean of their gradients, in
+    which near-degenerate slivers (whose gradient is ill-conditioned) count for almost
+    nothing."""
     p0, p1, p2 = faces[f, 0], faces[f, 1], faces[f, 2]
     ux, uy, uz = _sub(points, p1, p0)
     vx, vy, vz = _sub(points, p2, p0)
@@ -217,31 +222,46 @@ def _face_gradient(faces, f, points, normals, shape, k1, k2, e, sp, wx, wy, wz):
     nx, ny, nz = nx / scale, ny / scale, nz / scale
     gx = gy = gz = 0.0
     for i in range(3):
-        vi = faces[f, i]
-        phi = radial(points, normals, shape, k1, k2, vi, e, sp)
         a, b = faces[f, (i + 2) % 3], faces[f, (i + 1) % 3]
         ex, ey, ez = _sub(points, a, b)
-        gx += phi * (ny * ez - nz * ey)
-        gy += phi * (nz * ex - nx * ez)
-        gz += phi * (nx * ey - ny * ex)
+        gx += phi[i] * (ny * ez - nz * ey)
+        gy += phi[i] * (nz * ex - nx * ez)
+        gz += phi[i] * (nx * ey - ny * ex)
     return (gx * wx + gy * wy + gz * wz) / 2, double_area / 2
 
 
 @kernel
 def suggestive_nodes(edges, edge_faces, faces, node_edge, lo, hi, points, normals, shape, k1, k2,
-                     e, sp, min_sin, min_strength, unit, out_points,
+                     e, sp, values, stamp, view_id, min_sin, min_strength, unit, out_points,
                      out_strength, out_ok):
     """Crossing points of κ_r = 0 on nodes [lo, hi), their strength D_ŵ κ_r · ``unit`` and whether
     they pass DeCarlo et al.'s (2003) tests: D_w κ_r > 0, n·v ≥ sin θ_c and strength ≥ t_d.
 
     D_ŵ κ_r is the area-weighted mean gradient of the linear κ_r over the two triangles of the
-    crossed edge, along ŵ = w/|w|; 0 where both are degenerate.
+    crossed edge, along ŵ = w/|w|; 0 where both are degenerate. κ_r at a vertex is the vertex
+    pass's float32 value where it computed one this view (``stamp``), else the same computation.
     """
+    phi = np.empty(3)
     for k in range(lo, hi):
         edge = node_edge[k]
+        side_count = 1 if edge_faces[edge, 1] == edge_faces[edge, 0] else 2
+        along = area = 0.0
+        at_a = at_b = 0.0
         a, b = edges[edge, 0], edges[edge, 1]
-        t = _fraction(radial(points, normals, shape, k1, k2, a, e, sp),
-                      radial(points, normals, shape, k1, k2, b, e, sp))
+        # the normal and view at the crossing need t, which needs κ_r at a and b: first pass
+        for side in range(side_count):
+            f = edge_faces[edge, side]
+            for i in range(3):
+                v = faces[f, i]
+                if stamp[v] == view_id:
+                    phi[i] = values[v]
+                else:
+                    phi[i] = np.float32(radial(points, normals, shape, k1, k2, v, e, sp))
+                if v == a:
+                    at_a = phi[i]
+                elif v == b:
+                    at_b = phi[i]
+        t = _fraction(at_a, at_b)
         px, py, pz = _lerp(points, a, b, t)
         out_points[k, 0], out_points[k, 1], out_points[k, 2] = px, py, pz
         nx, ny, nz = _lerp(normals, a, b, t)
@@ -253,14 +273,17 @@ def suggestive_nodes(edges, edge_faces, faces, node_edge, lo, hi, points, normal
         nv = nx * vx + ny * vy + nz * vz
         wx, wy, wz = vx - nv * nx, vy - nv * ny, vz - nv * nz
         ww = wx * wx + wy * wy + wz * wz
-        if ww > W2_MIN:
-            w = math.sqrt(ww)
-            wx, wy, wz = wx / w, wy / w, wz / w
-        along, area = _face_gradient(faces, edge_faces[edge, 0], points, normals, shape, k1, k2,
-                                     e, sp, wx, wy, wz)
-        if edge_faces[edge, 1] != edge_faces[edge, 0]:  # on the volume's faces an edge has one triangle
-            more, extra = _face_gradient(faces, edge_faces[edge, 1], points, normals, shape, k1, k2,
-                                         e, sp, wx, wy, wz)
+        w = math.sqrt(ww) if ww > W2_MIN else 1.0
+        wx, wy, wz = wx / w, wy / w, wz / w
+        for side in range(side_count):
+            f = edge_faces[edge, side]
+            for i in range(3):
+                v = faces[f, i]
+                if stamp[v] == view_id:
+                    phi[i] = values[v]
+                else:
+                    phi[i] = np.float32(radial(points, normals, shape, k1, k2, v, e, sp))
+            more, extra = _face_gradient(faces, f, points, phi, wx, wy, wz)
             along += more
             area += extra
         strength = (along / area if area > 0 else 0.0) * unit

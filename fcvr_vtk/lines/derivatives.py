@@ -31,6 +31,7 @@ import math
 import numpy as np
 
 from .jit import inline, kernel
+from .mesh import counting_order
 
 __all__ = ["SYM", "SLAB", "TRUNCATE", "world_matrix", "gaussian_weights", "vertex_geometry"]
 
@@ -121,22 +122,18 @@ def _derivatives(s, lo, dims, c, g, h):
     """Index-space gradient g (3) and Hessian h (6, order SYM) of the smoothed box ``s`` (whose
     voxel (0, 0, 0) is ``lo``) at voxel ``c``: central differences, one-sided at the volume's
     faces, where the second derivative is that of the neighbouring interior voxel."""
-    plus = np.empty(3, np.int64)
-    minus = np.empty(3, np.int64)
-    for a in range(3):
-        plus[a] = min(c[a] + 1, dims[a] - 1) - c[a]
-        minus[a] = c[a] - max(c[a] - 1, 0)
     i, j, k = c[0], c[1], c[2]
-    g[0] = (_at(s, lo, i + plus[0], j, k) - _at(s, lo, i - minus[0], j, k)) / (plus[0] + minus[0])
-    g[1] = (_at(s, lo, i, j + plus[1], k) - _at(s, lo, i, j - minus[1], k)) / (plus[1] + minus[1])
-    g[2] = (_at(s, lo, i, j, k + plus[2]) - _at(s, lo, i, j, k - minus[2])) / (plus[2] + minus[2])
+    pi, pj, pk = min(i + 1, dims[0] - 1) - i, min(j + 1, dims[1] - 1) - j, min(k + 1, dims[2] - 1) - k
+    mi, mj, mk = i - max(i - 1, 0), j - max(j - 1, 0), k - max(k - 1, 0)
+    g[0] = (_at(s, lo, i + pi, j, k) - _at(s, lo, i - mi, j, k)) / (pi + mi)
+    g[1] = (_at(s, lo, i, j + pj, k) - _at(s, lo, i, j - mj, k)) / (pj + mj)
+    g[2] = (_at(s, lo, i, j, k + pk) - _at(s, lo, i, j, k - mk)) / (pk + mk)
     si = min(max(i, 1), dims[0] - 2)
     sj = min(max(j, 1), dims[1] - 2)
     sk = min(max(k, 1), dims[2] - 2)
     h[0] = _at(s, lo, si + 1, j, k) - 2.0 * _at(s, lo, si, j, k) + _at(s, lo, si - 1, j, k)
     h[1] = _at(s, lo, i, sj + 1, k) - 2.0 * _at(s, lo, i, sj, k) + _at(s, lo, i, sj - 1, k)
     h[2] = _at(s, lo, i, j, sk + 1) - 2.0 * _at(s, lo, i, j, sk) + _at(s, lo, i, j, sk - 1)
-    pi, pj, pk, mi, mj, mk = plus[0], plus[1], plus[2], minus[0], minus[1], minus[2]
     h[3] = (
         _at(s, lo, i + pi, j + pj, k)
         - _at(s, lo, i + pi, j - mj, k)
@@ -169,6 +166,10 @@ def _slab_geometry(s, lo, dims, ids, a, b, t, m, min_gradient, normals, shape, k
     g = np.empty(3)
     n = np.empty(3)
     hn = np.empty(3)
+    diagonal = True
+    for r in range(3):
+        for c in range(3):
+            diagonal = diagonal and (r == c or m[r, c] == 0)
     for q in range(len(ids)):
         v = ids[q]
         _derivatives(s, lo, dims, a[v], ga, ha)
@@ -184,13 +185,18 @@ def _slab_geometry(s, lo, dims, ids, a, b, t, m, min_gradient, normals, shape, k
         hm[0, 1] = hm[1, 0] = hi[3]
         hm[0, 2] = hm[2, 0] = hi[4]
         hm[1, 2] = hm[2, 1] = hi[5]
-        for r in range(3):
-            for c in range(3):
-                acc = 0.0
-                for p in range(3):
-                    for q2 in range(3):
-                        acc += m[r, p] * hm[p, q2] * m[c, q2]
-                hw[r, c] = acc
+        if diagonal:  # axis-aligned grids (most scans): H_world[r, c] = m_r m_c H[r, c]
+            for r in range(3):
+                for c in range(3):
+                    hw[r, c] = m[r, r] * m[c, c] * hm[r, c]
+        else:
+            for r in range(3):
+                for c in range(3):
+                    acc = 0.0
+                    for p in range(3):
+                        for q2 in range(3):
+                            acc += m[r, p] * hm[p, q2] * m[c, q2]
+                    hw[r, c] = acc
         mag = math.sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2])
         finite = math.isfinite(mag)
         for r in range(3):
@@ -212,7 +218,8 @@ def _slab_geometry(s, lo, dims, ids, a, b, t, m, min_gradient, normals, shape, k
         nhn = n[0] * hn[0] + n[1] * hn[1] + n[2] * hn[2]
         # S = −P H P / |g|, P H P = H − n (Hn)ᵀ − (Hn) nᵀ + (nᵀHn) n nᵀ, rounded to float32
         for col in range(6):
-            r, c = (0, 1, 2, 0, 0, 1)[col], (0, 1, 2, 1, 2, 2)[col]
+            r = col if col < 3 else (0 if col < 5 else 1)
+            c = col if col < 3 else (1 if col == 3 else 2)
             php = hw[r, c] - n[r] * hn[c] - hn[r] * n[c] + nhn * n[r] * n[c]
             shape[v, col] = np.float32(-php / mag)
         sv = shape[v]
@@ -228,22 +235,6 @@ def _slab_geometry(s, lo, dims, ids, a, b, t, m, min_gradient, normals, shape, k
         for c in range(3):
             normals[v, c] = n[c]
         gmag[v] = mag
-
-
-@kernel
-def _slab_order(slab_of, count):
-    """Vertices grouped by slab (a counting sort, stable) and the slab boundaries."""
-    start = np.zeros(count + 1, np.int64)
-    for v in range(len(slab_of)):
-        start[slab_of[v] + 1] += 1
-    for s in range(count):
-        start[s + 1] += start[s]
-    fill = start[:-1].copy()
-    order = np.empty(len(slab_of), np.int64)
-    for v in range(len(slab_of)):
-        order[fill[slab_of[v]]] = v
-        fill[slab_of[v]] += 1
-    return order, start
 
 
 @kernel
@@ -277,7 +268,8 @@ def vertex_geometry(array, spacing, direction, pts, sigma: float, min_gradient: 
     weights = [gaussian_weights(sigma / s if sigma > 0 else 0.0) for s in spacing]
     reach = np.array([(len(w) - 1) // 2 for w in weights], np.int64)
     count = -(-nz // SLAB)
-    order, start = _slab_order((a[:, 2] // SLAB).astype(np.int64), count)
+    order, slab_of = counting_order((a[:, 2] // SLAB).astype(np.int64), count)
+    start = np.searchsorted(slab_of, np.arange(count + 1))
     m = world_matrix(spacing, direction)
     normals = np.empty((n, 3), np.float32)
     shape = np.empty((n, 6), np.float32)

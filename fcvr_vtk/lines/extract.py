@@ -123,6 +123,8 @@ class LineExtractor:
         # per-view scratch: one int32 per mesh edge, sign bytes per vertex
         self._node_of: np.ndarray | None = None
         self._signs: dict[str, np.ndarray] | None = None
+        self._kr: tuple[np.ndarray, np.ndarray] = (np.zeros(0, np.float32), np.zeros(0, np.int64))
+        self._view_id = 0
         self.timings: dict[str, float] = {}
 
     def clone(self) -> LineExtractor:
@@ -194,7 +196,10 @@ class LineExtractor:
         n = len(surface.points)
         if self._signs is None:
             self._signs = {k: np.empty(n, np.uint8) for k in ("contours", "suggestive", "near")}
+            self._kr = (np.empty(n, np.float32), np.full(n, -1, np.int64))
         signs = self._signs
+        self._view_id += 1
+        kr = (*self._kr, self._view_id)
         none = np.zeros(0, np.int64)
         ids = {"contours": none, "suggestive": surface.suggestive_faces}
         tile_start = {"contours": surface.tiles.start, "suggestive": surface.suggestive_tile_start}
@@ -204,7 +209,7 @@ class LineExtractor:
             kind, chosen = task
             crossings.vertex_signs(
                 KINDS.index(kind), chosen, surface.tile_vertex_start, surface.tile_vertices,
-                *geometry, *view, near_min, signs[kind], signs["near"],
+                *geometry, *view, near_min, signs[kind], signs["near"], *kr,
             )
 
         chosen = {k: np.flatnonzero(m) for k, m in selected.items()}
@@ -238,7 +243,7 @@ class LineExtractor:
             start, end, face = (np.concatenate(x) for x in zip(*results))
             node_edge, first, last = crossings.number(start, end, self._node_of)
             numbered[kind] = (node_edge, first, last, face)
-        values = self._node_values(surface, eye, numbered, threads, min_angle_deg, min_strength)
+        values = self._node_values(surface, eye, numbered, kr, threads, min_angle_deg, min_strength)
         parts = {}
         self._previous.update((k, np.zeros(0, np.int64)) for k in selected)
         for kind, (node_edge, start, end, face) in numbered.items():
@@ -257,9 +262,9 @@ class LineExtractor:
         )
         return {k: (*parts[k][:2], lines) for k, lines in zip(list(parts), chained)}
 
-    def _node_values(self, surface, eye, numbered, threads, min_angle_deg, min_strength):
+    def _node_values(self, surface, eye, numbered, kr, threads, min_angle_deg, min_strength):
         """Points, strengths and (suggestive) threshold tests of every kind's crossing points,
-        in packets of nodes."""
+        in packets of nodes (``kr``: the vertex pass's κ_r values, stamps and view number)."""
         view = _view(eye)
         out = {}
         tasks = []
@@ -283,7 +288,7 @@ class LineExtractor:
                 crossings.suggestive_nodes(
                     surface.edges, surface.edge_faces, surface.faces, node_edge, lo, hi,
                     surface.points, surface.normals, surface.shape, surface.k1, surface.k2,
-                    *view, math.sin(math.radians(min_angle_deg)), min_strength,
+                    *view, *kr, math.sin(math.radians(min_angle_deg)), min_strength,
                     surface.feature_size**2, points, strength, ok,
                 )
 

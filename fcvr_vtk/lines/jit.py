@@ -23,8 +23,9 @@ __all__ = ["kernel", "inline", "warm_up"]
 
 #: a top-level kernel: GIL released, machine code cached on disk
 kernel = numba.njit(cache=True, nogil=True, error_model="numpy")
-#: a small helper called by kernels (LLVM inlines it into them)
-inline = numba.njit(cache=True, nogil=True, error_model="numpy")
+#: a small helper, inlined into its callers by numba itself (LLVM does not inline a helper of a
+#: helper across numba's compilation units: such a call then costs ~100 ns)
+inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 
 
 _WARM = threading.Lock()

@@ -14,7 +14,7 @@ from .jit import kernel
 
 __all__ = [
     "valid_faces",
-    "face_cells",
+    "face_keys",
     "counting_order",
     "bounds",
     "edges",
@@ -39,15 +39,25 @@ def valid_faces(faces, ok):
 
 
 @kernel
-def face_cells(pts, faces, dims):
-    """The grid cell (i, j, k) holding each face's centroid (index coordinates, float32)."""
-    out = np.empty((faces.shape[0], 3), np.int64)
+def face_keys(pts, faces, dims, block, tile):
+    """Sort key of each face: its block of ``block``³ cells, then its tile of ``tile``³ cells
+    within the block, for the grid cell holding its centroid (index coordinates, float32); and
+    the number of keys."""
+    per = block // tile
+    nb = np.empty(3, np.int64)
+    for c in range(3):
+        nb[c] = (dims[c] - 2) // block + 1
+    out = np.empty(faces.shape[0], np.int64)
     three = np.float32(3.0)
     for f in range(faces.shape[0]):
-        for c in range(3):
+        key_block, key_tile = 0, 0
+        for c in range(2, -1, -1):
             mean = (pts[faces[f, 0], c] + pts[faces[f, 1], c] + pts[faces[f, 2], c]) / three
-            out[f, c] = min(max(int(math.floor(mean)), 0), dims[c] - 2)
-    return out
+            cell = min(max(int(math.floor(mean)), 0), dims[c] - 2)
+            key_block = key_block * nb[c] + cell // block
+            key_tile = key_tile * per + (cell % block) // tile
+        out[f] = key_block * per**3 + key_tile
+    return out, nb[0] * nb[1] * nb[2] * per**3, nb
 
 
 @kernel

@@ -217,24 +217,19 @@ def _mesh(volume: Volume, iso: float, threads: int) -> tuple[np.ndarray, np.ndar
     return pts, conn.reshape(-1, 3).astype(np.int32)
 
 
-def _blocks(cells: np.ndarray) -> tuple[np.ndarray, np.ndarray, Tiles]:
+def _blocks(pts: np.ndarray, faces: np.ndarray, dims) -> tuple[np.ndarray, np.ndarray, Tiles]:
     """Stable order of faces by block and, within a block, by tile; the block boundaries and
     the tiles."""
     per = BLOCK // TILE
-    blk = cells // BLOCK
-    dims = blk.max(axis=0) + 1
-    local = (cells % BLOCK) // TILE
-    key = (blk[:, 0] + dims[0] * (blk[:, 1] + dims[1] * blk[:, 2])) * per**3 + (
-        local[:, 0] + per * (local[:, 1] + per * local[:, 2])
-    )
-    order, key = mesh.counting_order(key, int(np.prod(dims)) * per**3)
+    key, n_keys, nb = mesh.face_keys(pts, faces, np.asarray(dims, np.int64), BLOCK, TILE)
+    order, key = mesh.counting_order(key, int(n_keys))
     tile_first = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
     block_key, local_key = np.divmod(key[tile_first], per**3)
     new_block = np.r_[True, block_key[1:] != block_key[:-1]]
     start = np.r_[tile_first[new_block], len(key)].astype(np.int64)
     b = block_key[new_block]
     block_of_tile = np.cumsum(new_block) - 1
-    block_cell = np.stack([b % dims[0], (b // dims[0]) % dims[1], b // (dims[0] * dims[1])], 1)
+    block_cell = np.stack([b % nb[0], (b // nb[0]) % nb[1], b // (nb[0] * nb[1])], 1)
     local_cell = np.stack([local_key % per, (local_key // per) % per, local_key // per**2], 1)
     coords = block_cell[block_of_tile] * per + local_cell
     tiles = Tiles.build(np.r_[tile_first, len(key)].astype(np.int64), block_of_tile, coords)
@@ -278,8 +273,7 @@ def build_surface(
     faces = mesh.valid_faces(faces, valid)
     if len(faces) == 0:
         return IsoSurface.empty(feature, f"the isosurface at {iso:g} has no defined normal")
-    dims = np.asarray(volume.dimensions, np.int64)
-    order, start, tiles = _blocks(mesh.face_cells(pts, faces, dims))
+    order, start, tiles = _blocks(pts, faces, volume.dimensions)
     faces, used = mesh.renumber(faces[order], len(pts))
     points = mesh.to_world(
         pts[used], np.asarray(volume.origin, float), np.asarray(volume.spacing, float),
