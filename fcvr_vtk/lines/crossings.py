@@ -241,26 +241,25 @@ def suggestive_nodes(edges, edge_faces, faces, node_edge, lo, hi, points, normal
     crossed edge, along ŵ = w/|w|; 0 where both are degenerate. κ_r at a vertex is the vertex
     pass's float32 value where it computed one this view (``stamp``), else the same computation.
     """
-    phi = np.empty(3)
+    phi = np.empty((2, 3))
     for k in range(lo, hi):
         edge = node_edge[k]
         side_count = 1 if edge_faces[edge, 1] == edge_faces[edge, 0] else 2
         along = area = 0.0
         at_a = at_b = 0.0
         a, b = edges[edge, 0], edges[edge, 1]
-        # the normal and view at the crossing need t, which needs κ_r at a and b: first pass
-        for side in range(side_count):
+        for side in range(side_count):  # κ_r at the corners of both triangles
             f = edge_faces[edge, side]
             for i in range(3):
                 v = faces[f, i]
                 if stamp[v] == view_id:
-                    phi[i] = values[v]
+                    phi[side, i] = values[v]
                 else:
-                    phi[i] = np.float32(radial(points, normals, shape, k1, k2, v, e, sp))
+                    phi[side, i] = np.float32(radial(points, normals, shape, k1, k2, v, e, sp))
                 if v == a:
-                    at_a = phi[i]
+                    at_a = phi[side, i]
                 elif v == b:
-                    at_b = phi[i]
+                    at_b = phi[side, i]
         t = _fraction(at_a, at_b)
         px, py, pz = _lerp(points, a, b, t)
         out_points[k, 0], out_points[k, 1], out_points[k, 2] = px, py, pz
@@ -276,14 +275,8 @@ def suggestive_nodes(edges, edge_faces, faces, node_edge, lo, hi, points, normal
         w = math.sqrt(ww) if ww > W2_MIN else 1.0
         wx, wy, wz = wx / w, wy / w, wz / w
         for side in range(side_count):
-            f = edge_faces[edge, side]
-            for i in range(3):
-                v = faces[f, i]
-                if stamp[v] == view_id:
-                    phi[i] = values[v]
-                else:
-                    phi[i] = np.float32(radial(points, normals, shape, k1, k2, v, e, sp))
-            more, extra = _face_gradient(faces, f, points, phi, wx, wy, wz)
+            more, extra = _face_gradient(faces, edge_faces[edge, side], points, phi[side], wx, wy,
+                                         wz)
             along += more
             area += extra
         strength = (along / area if area > 0 else 0.0) * unit
