@@ -14,6 +14,16 @@ ROOT = Path(__file__).resolve().parents[1]
 SHARED_DATA = Path(os.environ.get("FCVR_SHARED_DATA", ROOT.parent / "shared" / "data"))
 
 
+@pytest.fixture(scope="session", autouse=True)
+def line_kernels_compiled() -> None:
+    """Compile the line extractor's numba kernels once, before the first test (on a fresh clone
+    that takes a minute or more; later runs load them from the on-disk cache), so that no
+    test's timeout measures the compiler. BENCHMARKS.md reports the compile time."""
+    from fcvr_vtk.lines.jit import warm_up
+
+    warm_up()
+
+
 @pytest.fixture(scope="session")
 def shared_data() -> Path:
     if not SHARED_DATA.is_dir():
