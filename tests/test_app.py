@@ -222,3 +222,41 @@ def test_light_angles_invert_light_direction():
 
     for left, above in ((16.7, 26.6), (-120.0, 80.0), (170.0, 5.0)):
         assert np.allclose(light_angles(light_direction(left, above)), (left, above))
+
+
+def test_following_the_camera_with_lines_keeps_the_gui_thread_free(window, qtbot):
+    """While the camera moves, the only line work on the GUI thread is one interactive-mode
+    extraction per throttled refresh (the view-independent stage runs on a worker, the kernels
+    were compiled at start-up): each takes under 100 ms of the thread's CPU. Stand-in: the
+    embedded abdomen CT (a test may not load the 144 MB chest CT; BENCHMARKS.md times the
+    per-view stage there). CPU time, not wall time, is asserted: on a shared machine the wall
+    clock also counts other users' processes; and llvmpipe's own frames (about 1 s each without
+    a GPU) stall the thread whatever the lines do."""
+    import time
+
+    window.scene.focus.iso = 220.0
+    window.scene.lines.contours = window.scene.lines.suggestive = True
+    qtbot.waitUntil(
+        lambda: window.lines.current is not None and not window.lines.busy, timeout=60_000
+    )
+    extractor = window.lines._extractor
+    spent, original = [], extractor.extract
+
+    def timed(*args, **kwargs):
+        c0 = time.thread_time()
+        out = original(*args, **kwargs)
+        spent.append((time.thread_time() - c0, kwargs.get("mode")))
+        return out
+
+    extractor.extract = timed
+    camera, style = window.view.renderer.GetActiveCamera(), window.lines._style
+    style.InvokeEvent("StartInteractionEvent")
+    for _ in range(6):
+        camera.Azimuth(3)
+        style.InvokeEvent("InteractionEvent")
+        qtbot.wait(80)  # the throttled refresh fires in between
+    style.InvokeEvent("EndInteractionEvent")
+    moving = [cpu for cpu, mode in spent if mode == "interactive"]
+    assert len(moving) >= 3, "the lines did not follow the moving camera"
+    assert max(moving) < 0.1
+    assert spent[-1][1] == "full" and spent[-1][0] < 0.1  # the still frame's full extraction

@@ -11,11 +11,13 @@ segment; polylines are ordered by that first segment, so the order is determinis
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .jit import kernel
 
-__all__ = ["polylines"]
+__all__ = ["polylines", "drop_short"]
 
 
 @kernel
@@ -79,3 +81,50 @@ def polylines(start: np.ndarray, end: np.ndarray, n_nodes: int) -> tuple[np.ndar
     if len(start) == 0:
         return np.zeros(1, np.int64), np.zeros(0, np.int64)
     return _chain(start, end, n_nodes)
+
+
+@kernel
+def _drop_short(offsets, conn, points, strength, min_length):
+    n_lines = len(offsets) - 1
+    keep = np.zeros(n_lines, np.bool_)
+    for c in range(n_lines):
+        length = 0.0
+        for i in range(offsets[c], offsets[c + 1] - 1):
+            a, b = conn[i], conn[i + 1]
+            d = 0.0
+            for k in range(3):
+                d += (np.float64(points[b, k]) - points[a, k]) ** 2
+            length += math.sqrt(d)
+        keep[c] = length >= min_length
+    local = np.full(len(points), -1, np.int64)
+    new_offsets = np.zeros(n_lines + 1, np.int64)
+    new_conn = np.empty(len(conn), np.int64)
+    old = np.empty(len(points), np.int64)
+    lines = n = used = 0
+    for c in range(n_lines):
+        if not keep[c]:
+            continue
+        for i in range(offsets[c], offsets[c + 1]):
+            p = conn[i]
+            if local[p] < 0:
+                local[p] = used
+                old[used] = p
+                used += 1
+            new_conn[n] = local[p]
+            n += 1
+        lines += 1
+        new_offsets[lines] = n
+    out_points = np.empty((used, 3), points.dtype)
+    out_strength = np.empty(used, strength.dtype)
+    for k in range(used):
+        out_points[k] = points[old[k]]
+        out_strength[k] = strength[old[k]]
+    return new_offsets[: lines + 1].copy(), new_conn[:n].copy(), out_points, out_strength
+
+
+def drop_short(offsets, conn, points, strength, min_length: float):
+    """The polylines at least ``min_length`` (mm) long, with only the points they use
+    (renumbered in order of use): ``(offsets, connectivity, points, strength)``."""
+    if min_length <= 0 or len(offsets) < 2:
+        return offsets, conn, points, strength
+    return _drop_short(offsets, conn, points, strength, float(min_length))

@@ -58,6 +58,8 @@ CONTOUR, SUGGESTIVE = 0, 1
 #: default thresholds (DeCarlo et al.'s θ_c and t_d)
 MIN_ANGLE_DEG = 5.0
 MIN_STRENGTH = 2.0
+#: default minimum length of a suggestive polyline, in voxels of the finest spacing
+MIN_LENGTH_VOXELS = 3.0
 #: n·v slack of the cheap per-face front-facing pre-test of suggestive contours (the exact test
 #: is at the crossing points)
 FRONT_SLACK = 0.05
@@ -151,13 +153,16 @@ class LineExtractor:
         threads: int | None = None,
         min_angle_deg: float = MIN_ANGLE_DEG,
         min_strength: float = MIN_STRENGTH,
+        min_length: float | None = None,
     ):
         """Lines of ``kinds`` for ``camera`` as a ``pyvista.PolyData`` of polylines.
 
         Cell data ``kind`` (0 contour, 1 suggestive); point data ``strength``: |∇f| relative to its
         median on the surface for contours, D_ŵ κ_r · ℓ² for suggestive contours. ``camera`` is a
         scene camera, a ``ViewGeometry`` or a ``vtkCamera``. ``mode`` is ``"full"`` or
-        ``"interactive"`` (see the module docstring).
+        ``"interactive"`` (see the module docstring). Suggestive polylines shorter than
+        ``min_length`` mm are dropped (default :data:`MIN_LENGTH_VOXELS` of the finest voxel
+        spacing; 0 keeps all): on real scans the short ones are loops around noise.
         """
         kinds = _kinds(kinds)
         if mode not in MODES:
@@ -166,6 +171,10 @@ class LineExtractor:
             raise FcvrError(f"min_angle_deg must be in [0, 90), got {min_angle_deg}")
         if not math.isfinite(min_strength):
             raise FcvrError(f"min_strength must be finite, got {min_strength}")
+        if min_length is None:
+            min_length = MIN_LENGTH_VOXELS * min(self.volume.spacing)
+        if not (math.isfinite(min_length) and min_length >= 0):
+            raise FcvrError(f"min_length must be a length ≥ 0 (mm), got {min_length}")
         surface = self.surface
         eye = eye_of(camera, self.volume)
         t0 = time.perf_counter()
@@ -173,7 +182,9 @@ class LineExtractor:
         parts: dict[str, tuple] = {}
         if len(surface.faces):
             selected = self._select(surface, eye, kinds, mode)
-            parts = self._lines(surface, eye, selected, threads, min_angle_deg, min_strength)
+            parts = self._lines(
+                surface, eye, selected, threads, min_angle_deg, min_strength, min_length
+            )
         self.timings["view_dependent_s"] = time.perf_counter() - t0
         return _polydata(parts)
 
@@ -186,6 +197,7 @@ class LineExtractor:
         threads: int,
         min_angle_deg: float,
         min_strength: float,
+        min_length: float = 0.0,
     ) -> dict[str, tuple]:
         """(points, strength, (offsets, connectivity)) of each kind's lines on the ``selected``
         face ranges, in compiled packets: segments on runs of faces, then values at runs of their
@@ -260,7 +272,14 @@ class LineExtractor:
             list(parts),
             threads if sum(len(p[2]) for p in parts.values()) >= VIEW_PACKET else 1,
         )
-        return {k: (*parts[k][:2], lines) for k, lines in zip(list(parts), chained)}
+        out = {k: (*parts[k][:2], lines) for k, lines in zip(list(parts), chained)}
+        if "suggestive" in out:
+            points, strength, (offsets, conn) = out["suggestive"]
+            offsets, conn, points, strength = chain.drop_short(
+                offsets, conn, points, strength, min_length
+            )
+            out["suggestive"] = (points, strength, (offsets, conn))
+        return out
 
     def _node_values(self, surface, eye, numbered, kr, threads, min_angle_deg, min_strength):
         """Points, strengths and (suggestive) threshold tests of every kind's crossing points,
@@ -413,12 +432,13 @@ def extract_lines(
 
     A one-shot :class:`LineExtractor`; keep one of those to move the camera without recomputing
     the view-independent stage. ``thresholds``: ``min_angle_deg`` (default
-    :data:`MIN_ANGLE_DEG`) and ``min_strength`` (default :data:`MIN_STRENGTH`).
+    :data:`MIN_ANGLE_DEG`), ``min_strength`` (default :data:`MIN_STRENGTH`) and ``min_length``
+    (mm; default :data:`MIN_LENGTH_VOXELS` voxels).
     Returns a ``pyvista.PolyData`` of polylines with cell data ``kind`` (0 contour,
     1 suggestive) and point data ``strength``; it is empty when ``iso`` is outside the data or
     the surface is flat.
     """
-    unknown = set(thresholds) - {"min_angle_deg", "min_strength"}
+    unknown = set(thresholds) - {"min_angle_deg", "min_strength", "min_length"}
     if unknown:
         raise FcvrError(f"unknown threshold {', '.join(sorted(unknown))}")
     return LineExtractor(volume, iso, threads).extract(camera, kinds, mode, **thresholds)
