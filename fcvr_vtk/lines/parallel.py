@@ -3,23 +3,21 @@
 The thesis (§3.3.4.2, Listing 3.1) hands blocks of neighbouring cells to a fixed set of threads
 that pull the next packet from a shared counter. Here a packet is a contiguous range of an array
 already sorted by spatial block, the shared counter is the executor's queue, and the threads run
-truly in parallel because numpy releases the GIL inside its loops on large arrays. Results are
+truly in parallel because the compiled kernels (:mod:`.jit`) and VTK release the GIL. Results are
 returned in packet order, so the output does not depend on the number of threads.
 """
 
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from typing import TypeVar
-
-import numpy as np
 
 T = TypeVar("T")
 R = TypeVar("R")
 
-__all__ = ["resolve_threads", "packets", "pooled", "map_ordered", "map_runs"]
+__all__ = ["resolve_threads", "packets", "map_ordered"]
 
 _POOLS: dict[int, ThreadPoolExecutor] = {}
 #: packets per thread of the view-independent stage (the per-view stage uses one: its packets
@@ -39,21 +37,13 @@ def packets(
     ``min_size``.
 
     Several packets per thread balance the load (blocks differ in cost, and on a shared machine
-    a thread may be held up); the floor keeps each packet large enough for numpy to release the
-    GIL for most of its time.
+    a thread may be held up); the floor keeps each packet worth handing to a thread.
     """
     if n <= 0:
         return []
     count = max(1, min(per_thread * threads, n // min_size)) if threads > 1 else 1
     edges = [round(i * n / count) for i in range(count + 1)]
     return [(a, b) for a, b in zip(edges[:-1], edges[1:]) if b > a]
-
-
-def pooled(threads: int, sizes: Iterable[int], min_size: int) -> int:
-    """The threads worth running packets of ``sizes`` elements on: all only when every packet
-    has at least ``min_size``; otherwise one, since threads then slow each other down more than
-    they share the work (BENCHMARKS.md, "Thread scaling of numpy work against packet size")."""
-    return threads if all(size >= min_size for size in sizes) else 1
 
 
 def map_ordered(fn: Callable[[T], R], items: Sequence[T], threads: int) -> list[R]:
@@ -64,24 +54,3 @@ def map_ordered(fn: Callable[[T], R], items: Sequence[T], threads: int) -> list[
     if pool is None:
         pool = _POOLS[threads] = ThreadPoolExecutor(threads, thread_name_prefix="fcvr-lines")
     return list(pool.map(fn, items))
-
-
-def map_runs(
-    fn: Callable[..., tuple], arrays: dict[str, np.ndarray], threads: int, min_size: int = 4096
-) -> dict[str, list[np.ndarray]]:
-    """``fn(key, run)`` on one contiguous run per thread of each of ``arrays`` (all in one pool
-    call, on one thread when a run is below ``min_size``: see :func:`pooled`), the tuples of
-    arrays it returns joined per key in run order; keys with empty arrays are left out.
-
-    The joined result is that of ``fn(key, array)`` whenever ``fn`` works element by element.
-    """
-    tasks = [
-        (key, array[a:b])
-        for key, array in arrays.items()
-        for a, b in packets(len(array), threads, min_size, per_thread=1)
-    ]
-    workers = pooled(threads, (len(run) for _, run in tasks), min_size)
-    results: dict[str, list[tuple]] = {}
-    for (key, _), result in zip(tasks, map_ordered(lambda task: fn(*task), tasks, workers)):
-        results.setdefault(key, []).append(result)
-    return {key: [np.concatenate(x) for x in zip(*parts)] for key, parts in results.items()}
