@@ -90,7 +90,7 @@ def test_a_search_of_only_the_line_faces_finds_the_full_mode_lines(extractor):
 
     full = extractor.clone()
     camera = Camera(azimuth=40, elevation=25)
-    lines = full.extract(camera)
+    lines = full.extract(camera, min_length=0)  # _lines does not drop short polylines
     surface, eye = full.surface, eye_of(camera, full.volume)
     selected = {k: tiles_of(surface, f) for k, f in full._previous.items() if len(f)}
     found = full._lines(surface, eye, selected, 1, MIN_ANGLE_DEG, MIN_STRENGTH)
