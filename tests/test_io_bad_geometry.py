@@ -269,7 +269,7 @@ def test_a_sheared_vti_is_resampled_like_the_other_formats(tmp_path):
     world = origin + (np.stack([i, j, k], -1) * spacing) @ direction.T
     field = lambda w: w[..., 0] + 2 * w[..., 1] + 3 * w[..., 2]  # noqa: E731
     path = _vti(tmp_path, "sheared.vti", spacing, direction, origin, field(world).astype(np.float32))
-    with pytest.warns(UserWarning, match="sheared grid: the Direction matrix's axes show a 16.7° shear"):
+    with pytest.warns(UserWarning, match="sheared grid: 16.7° shear in the Direction matrix's axes"):
         volume = load(path)
     assert volume.metadata["grid"]["resampled"] and np.allclose(volume.direction.T @ volume.direction, np.eye(3))
     k, j, i = np.mgrid[: volume.array.shape[0], : volume.array.shape[1], : volume.array.shape[2]]

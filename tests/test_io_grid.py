@@ -231,7 +231,7 @@ def test_sheared_nifti_sform_is_read_and_resampled(tmp_path):
     path = tmp_path / "sheared.nii"
     sitk.WriteImage(sitk.GetImageFromArray(array), str(path))
     _patch_sform(path, flip @ lps, flip @ origin)
-    with pytest.warns(LoadWarning, match=r"sheared grid: the sform \(srow_x/y/z; ITK would fall back to the qform\)"):
+    with pytest.warns(LoadWarning, match=r"sheared grid: 15° shear in the sform \(srow_x/y/z; ITK would fall back to the qform\)"):
         v = load(path)
     assert v.metadata["grid"]["resampled"] and v.metadata["grid"]["shear_deg"] == pytest.approx(15, abs=0.01)
     assert np.all(np.abs(radii_in_voxels(v) - RADIUS / np.array(v.spacing)) <= 0.5)
@@ -272,3 +272,9 @@ def test_info_reports_shear_spacing_and_resampling(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "grid:        as stored although sheared (raw grid); shear 12°, slice spacing varies 0 %" in out
     assert "warning: sheared grid:" in out and "the shear is dropped" in out
+
+
+@pytest.mark.parametrize("name", ["ct-abdomen-nifti/example_ct_sm.nii.gz", "classic/tooth.nrrd", "classic/engine.vti"])
+def test_regular_files_report_their_grid_and_are_not_resampled(shared_data, name):
+    v = load(shared_data / name)
+    assert v.metadata["grid"] == {"resampled": False, "shear_deg": 0.0, "spacing_variation": 0.0}

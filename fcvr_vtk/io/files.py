@@ -29,7 +29,7 @@ from .image import (
     quiet_native_stderr,
     volume_from_image,
 )
-from .regular_grid import RegularGrid, place_affine
+from .regular_grid import RegularGrid, kept_grid_record, place_affine
 
 #: suffix -> format name for the metadata (anything else is left to ITK to recognise)
 FORMATS = {
@@ -160,7 +160,9 @@ def read_sitk_file(
     metadata = {"format": kind or reader.GetImageIO(), "files": 1}
     placed = _place_sheared(path, kind, image, budget, messages, raw_grid)
     if placed is None:
-        return volume_from_image(image, metadata=metadata)
+        matrix = np.asarray(image.GetDirection(), float).reshape(3, 3) * np.asarray(image.GetSpacing())
+        kept = kept_grid_record(array_of(image).shape, matrix, image.GetOrigin())
+        return volume_from_image(image, metadata={**metadata, **kept})
     return Volume(
         placed.array, spacing=placed.spacing, origin=placed.origin, direction=placed.direction,
         metadata={**metadata, "grid": placed.metadata},

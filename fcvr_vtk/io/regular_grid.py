@@ -37,7 +37,7 @@ from .checks import slice_spacing_warning
 
 __all__ = [
     "SHEAR_TOLERANCE", "UNEVEN_TOLERANCE", "SliceGrid", "GridShape", "RegularGrid", "measure", "place",
-    "place_affine",
+    "place_affine", "kept_grid_record",
 ]
 
 #: shear is resampled when it displaces a voxel by more than this share of the finest in-plane pixel
@@ -66,6 +66,15 @@ class SliceGrid:
         matrix = np.asarray(matrix, float)
         k = np.arange(size[2])[:, None]
         return cls(np.asarray(origin, float) + k * matrix[:, 2], matrix[:, :2], (size[0], size[1]))
+
+    @classmethod
+    def usable_affine(cls, matrix: np.ndarray, origin, size: tuple[int, int, int]) -> SliceGrid | None:
+        """:meth:`affine`, or None when ``matrix`` is not finite or (nearly) singular: not a grid
+        at all, which :class:`~fcvr_vtk.Volume` refuses with its own reason."""
+        matrix = np.asarray(matrix, float)
+        if not np.isfinite(matrix).all() or not np.isfinite(origin).all() or np.linalg.cond(matrix) > 1e8:
+            return None
+        return cls.affine(matrix, origin, size)
 
     @property
     def frame(self) -> np.ndarray:
@@ -109,6 +118,7 @@ class GridShape:
         return float((self.gaps.max() - self.gaps.min()) / self.gaps.mean())
 
     def to_dict(self) -> dict[str, Any]:
+        """What ``metadata["grid"]`` records of the measurement."""
         return {
             "shear_deg": round(self.shear_deg, 3),
             "spacing_variation": round(self.spacing_variation, 4),
@@ -230,7 +240,7 @@ def place(
     """``array`` on ``grid``, resampled onto a regular grid when it is sheared or unevenly
     spaced (unless ``raw_grid``); one message per irregularity goes to ``messages``.
 
-    ``shear_source`` says what shows the shear, e.g. "the slices' ImagePositionPatient".
+    ``shear_source`` names what holds the shear, e.g. "the slices' ImagePositionPatient".
     """
     shape = measure(grid)
     resample = (shape.sheared or shape.uneven) and not raw_grid
@@ -245,7 +255,7 @@ def place(
             f"voxels by up to {shape.shear_mm:.3g} mm"
         )
         messages.append(
-            f"sheared grid: {shear_source} show a {shape.shear_deg:.3g}° shear (voxels up to "
+            f"sheared grid: {shape.shear_deg:.3g}° shear in {shear_source} (voxels up to "
             f"{shape.shear_mm:.3g} mm off a regular grid); {fix}"
         )
     if len(shape.gaps) > 1:
@@ -273,14 +283,19 @@ def place_affine(
     """``array`` (``array[k, j, i]``) on the affine grid ``world = origin + matrix @ (i, j, k)``
     (a file's voxel-to-world matrix) through :func:`place` when that grid is sheared; None when it
     is not (or the matrix is not usable at all, which the loader's checks refuse)."""
-    matrix = np.asarray(matrix, float)
-    if not np.isfinite(matrix).all() or np.linalg.cond(matrix) > 1e8:
-        return None
     nz, ny, nx = array.shape
-    grid = SliceGrid.affine(matrix, origin, (nx, ny, nz))
-    if not measure(grid).sheared:
+    grid = SliceGrid.usable_affine(matrix, origin, (nx, ny, nz))
+    if grid is None or not measure(grid).sheared:
         return None
     return place(
         array, grid, raw_grid=raw_grid, budget=budget, where=where, messages=messages,
         shear_source=shear_source,
     )
+
+
+def kept_grid_record(array_shape: tuple[int, int, int], matrix: np.ndarray, origin) -> dict[str, Any]:
+    """``{"grid": ...}`` for the metadata of a volume kept on its affine grid (what was measured,
+    not resampled); ``{}`` when the matrix is not usable."""
+    nz, ny, nx = array_shape
+    grid = SliceGrid.usable_affine(matrix, origin, (nx, ny, nz))
+    return {} if grid is None else {"grid": {"resampled": False, **measure(grid).to_dict()}}

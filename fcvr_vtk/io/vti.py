@@ -19,7 +19,7 @@ from .checks import check_shape
 from .geometry import checked_geometry
 from .headers import vti_image_attributes
 from .image import ProgressCallback, quiet_native_stderr
-from .regular_grid import place_affine
+from .regular_grid import kept_grid_record, place_affine
 
 
 def _reader(path: Path):
@@ -97,4 +97,6 @@ def read_vti(
     if placed is not None:
         array, spacing, origin, direction = placed.array, placed.spacing, placed.origin, placed.direction
         metadata["grid"] = placed.metadata
+    else:
+        metadata.update(kept_grid_record(array.shape, direction * spacing, origin))
     return Volume(array, spacing=spacing, origin=origin, direction=direction, metadata=metadata)
