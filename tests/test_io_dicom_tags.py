@@ -128,6 +128,17 @@ def test_rescale_missing_on_some_slices_is_refused(tmp_path, tag, name):
         load(_series(tmp_path, tag, None, "one"))
 
 
+def test_rescale_differing_between_slices_keeps_fractions(tmp_path):
+    """GDCM reads a series into the first slice's type: an integer one truncated a later slice
+    whose slope is 0.3 (101 + 1024 stored -> 337.5 read as 337)."""
+    folder = axial_series(tmp_path / "s", tags={"0008|0060": "PT"})
+    patch_tag(folder / "001.dcm", SLOPE, "0.3")
+    patch_tag(folder / "001.dcm", INTERCEPT, "0")
+    v, messages = _warned(folder)
+    assert messages == [] and v.dtype == np.float32
+    np.testing.assert_allclose(v.array[:, 0, 0], [100, 1125 * 0.3, 102, 103], rtol=1e-6)
+
+
 def test_ct_without_rescale_warns_that_values_may_not_be_hu(tmp_path):
     folder = axial_series(tmp_path / "s")
     for f in folder.iterdir():

@@ -23,7 +23,8 @@ from .dicom_scan import SeriesInfo
 from .image import ProgressCallback, array_of, attach_progress, bytes_per_voxel, itk_reason
 from .image import quiet_itk, quiet_native_stderr, volume_from_image
 from .dicom_tags import ORIENTATION, PIXEL_SPACING, POSITION, SPACING_BETWEEN_SLICES, TAGS
-from .dicom_tags import check_rescale, fallback_slice_spacing, image_axes, in_plane_spacing, slice_positions
+from .dicom_tags import check_rescale, fallback_slice_spacing, image_axes, in_plane_spacing, rescale_varies
+from .dicom_tags import slice_positions
 from .regular_grid import SliceGrid, place
 
 _IDENTITY_TAGS = {
@@ -74,10 +75,16 @@ def _slice_text(reader: sitk.ImageSeriesReader, i: int, key: str) -> str | None:
         return None
 
 
-def _execute(series: SeriesInfo, progress: ProgressCallback | None, folder: Path, tags: sitk.ImageFileReader):
-    """Read the voxels; return the image and, per slice, the text of each tag in
-    :data:`.dicom_tags.TAGS` (None where a slice lacks it). ``tags`` is the header reader of a
-    single file (its tags are those of the one "slice")."""
+def _execute(
+    series: SeriesInfo,
+    progress: ProgressCallback | None,
+    folder: Path,
+    tags: sitk.ImageFileReader,
+    pixel_type: int = sitk.sitkUnknown,
+):
+    """Read the voxels (as ``pixel_type``, by default GDCM's choice); return the image and, per
+    slice, the text of each tag in :data:`.dicom_tags.TAGS` (None where a slice lacks it).
+    ``tags`` is the header reader of a single file (its tags are those of the one "slice")."""
     if len(series.files) == 1:
         reader: sitk.ProcessObject = sitk.ImageFileReader()
         reader.SetFileName(str(series.files[0]))
@@ -86,6 +93,7 @@ def _execute(series: SeriesInfo, progress: ProgressCallback | None, folder: Path
         reader.SetFileNames([str(f) for f in series.files])
         reader.MetaDataDictionaryArrayUpdateOn()
     reader.SetImageIO("GDCMImageIO")
+    reader.SetOutputPixelType(pixel_type)
     attach_progress(reader, progress, series.slices, "read")
     try:
         with quiet_itk(), quiet_native_stderr():
@@ -194,6 +202,10 @@ def read_series(
     # anatomy carries a useless one (HFDL of the four-position MR: centre 4, width 8)
     tags = open_header(series.files[len(series.files) // 2])
     image, texts = _execute(series, progress, folder, tags)
+    if rescale_varies(texts) and sitk.GetArrayViewFromImage(image).dtype.kind in "iu":
+        # GDCM truncated the slices whose rescale gives fractions to the first slice's integers
+        check_budget(where, (*series.dims[:2], pixels), 4, budget)
+        image, texts = _execute(series, progress, folder, tags, sitk.sitkFloat32)
     _geometry_from_tags(image, texts, series.modality, where, messages)
     size = image.GetSize()
     check_shape(where, size if len(size) == 3 else (*size, 1), image.GetNumberOfComponentsPerPixel(), series.photometric)

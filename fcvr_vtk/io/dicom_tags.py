@@ -17,7 +17,10 @@ import numpy as np
 from ..errors import VolumeLoadError
 from .dicom_header import tag_numbers
 
-__all__ = ["TAGS", "in_plane_spacing", "image_axes", "slice_positions", "fallback_slice_spacing", "check_rescale"]
+__all__ = [
+    "TAGS", "in_plane_spacing", "image_axes", "slice_positions", "fallback_slice_spacing", "check_rescale",
+    "rescale_varies",
+]
 
 PIXEL_SPACING = "0028|0030"
 ORIENTATION = "0020|0037"
@@ -178,6 +181,12 @@ def check_rescale(texts: dict[str, Texts], modality: str, where: Path, messages:
                 f"{'slope 1' if TAGS[SLOPE] in absent else ''}{' and ' if len(absent) == 2 else ''}"
                 f"{'intercept 0' if TAGS[INTERCEPT] in absent else ''}, so the values may not be {unit}"
             )
+
+
+def rescale_varies(texts: dict[str, Texts]) -> bool:
+    """Whether the slices have different RescaleSlope/RescaleIntercept: GDCM picks the output
+    type from the first slice, so an integer one would truncate the others' fractional values."""
+    return len({(_numbers(s), _numbers(i)) for s, i in zip(texts[SLOPE], texts[INTERCEPT])}) > 1
 
 
 def _rescale_value(text: str, tag: str) -> bool:
