@@ -142,8 +142,7 @@ class MainWindow(QtWidgets.QMainWindow):
 
     def _show_rate(self, on: bool) -> None:
         """The diagnostic view: red high rate, green corrected, blue low rate (a uniform)."""
-        fcv = self.handle.focus_context
-        fcv.set_adaptive_state(int(on), fcv.importance_unit)
+        self.handle.focus_context.set_adaptive_state(view=int(on))
         self.view.render()
 
     def _set_preset(self, name: str) -> None:

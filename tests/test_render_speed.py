@@ -153,3 +153,25 @@ def test_keeper_coarsens_on_slow_frames_and_restores_full_quality() -> None:
         keeper.close()
         assert not fcv.step_control
     assert still.rgba[..., 3].max() == 255
+
+
+def test_check_after_the_loop_recasts_the_rays_that_ended_above_the_threshold() -> None:
+    from fcvr_vtk.render.adaptive_check import after_loop_frame
+
+    scene = blob_scene()
+    scene.adaptive.enabled = True
+    scene.adaptive.dilation = 0
+    scene.adaptive.motion = False
+    scene.adaptive.ratio = 8.0
+    scene.adaptive.correction = "off"
+    with OffscreenRenderer(blob_volume(), scene, SIZE) as r:
+        first = r.render(layers=False)
+        scene.camera.azimuth = 12.0
+        merged, recast, _ = after_loop_frame(r)
+        scene.adaptive.enabled = False
+        reference = r.render(layers=False).rgba
+    new = (alpha(reference) > 0.05) & ~(alpha(first.rgba) > 0.05)
+    assert new.sum() >= 10 and recast[new].mean() > 0.9
+    # the recast rays are the uniform high-rate rays: the same pixels
+    assert np.abs(merged[recast].astype(int) - reference[recast]).max() <= 1
+    assert (merged[~recast] != 0).any()  # the other pixels come from the first pass

@@ -16,6 +16,7 @@ SUITES: dict[str, str] = {
     "lines": "lines_suite",
     "speed": "speed_suite",
     "lighting": "lighting_suite",
+    "speed-correction": "speed_correction_suite",
 }
 
 __all__ = ["SUITES", "Plot", "Series", "SuiteResult", "Table"]

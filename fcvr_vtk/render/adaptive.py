@@ -108,6 +108,11 @@ class AdaptiveSampling:
         alpha = read_rgba(self.window)[..., 3].astype(np.float32) / 255.0
         self.map.observe(alpha, size, look, corners)
 
+    def use_map(self, important: np.ndarray) -> None:
+        """Sample ``important`` (uint8 (H, W), 1 marks a pixel, row 0 on top) in the next
+        frames instead of the carried map; pair with :attr:`frozen` to keep it."""
+        self._upload(np.asarray(important, np.uint8))
+
     def reset(self) -> None:
         if self.map is not None:
             self.map.reset()
@@ -131,9 +136,7 @@ class AdaptiveSampling:
     def _bind(self, *_) -> None:
         if self.active and self.uploaded is not None:
             self.texture.Activate()
-            self.focus_context.set_adaptive_state(
-                self.focus_context.adaptive_view, self.texture.GetTextureUnit()
-            )
+            self.focus_context.set_adaptive_state(importance_unit=self.texture.GetTextureUnit())
 
     def _unbind(self, *_) -> None:
         if self.active and self.uploaded is not None:

@@ -9,6 +9,7 @@ pass gives each ray's sampling class, hence the detected / corrected / missed st
 from __future__ import annotations
 
 import dataclasses
+import time
 
 import numpy as np
 
@@ -17,7 +18,7 @@ from ..sampling.statistics import CORRECTED, HIGH, LOW
 from .layers import RenderResult
 from .offscreen_renderer import OffscreenRenderer
 
-__all__ = ["AdaptiveFrame", "adaptive_frame", "diagnostic_images", "rmse"]
+__all__ = ["AdaptiveFrame", "adaptive_frame", "after_loop_frame", "diagnostic_images", "rmse"]
 
 
 @dataclasses.dataclass
@@ -55,6 +56,37 @@ def adaptive_frame(renderer: OffscreenRenderer) -> AdaptiveFrame:
     return AdaptiveFrame(
         result, reference, classes, importance.copy(), stats, scene.adaptive.threshold
     )
+
+
+def after_loop_frame(renderer: OffscreenRenderer) -> tuple[np.ndarray, np.ndarray, float]:
+    """The check-after-the-loop variant of the correction (thesis Table 4.4) for the view of
+    the renderer, whose scene has adaptive sampling on and ``correction="off"``.
+
+    One frame marches every ray at the rate the carried map gives it; the rays that were at the
+    low rate and still ended above the threshold are then cast again from the start at the high
+    rate, in a second pass that ends every other ray at once, and replace the first pass's
+    pixels. Returns the merged image (uint8 RGBA), the recast pixels and the seconds of both
+    passes with the read-back and the merge.
+    """
+    scene = renderer.scene
+    if not scene.adaptive.enabled or scene.adaptive.correction != "off":
+        raise ValueError("the after-the-loop check needs adaptive sampling with correction off")
+    fcv = renderer.focus_context
+    t0 = time.perf_counter()
+    first = renderer.render(layers=False).rgba
+    importance = renderer.adaptive.uploaded
+    assert importance is not None
+    recast = (importance == 0) & (first[..., 3] / 255.0 > scene.adaptive.threshold)
+    with renderer.same_frame():
+        renderer.adaptive.use_map(recast.astype(np.uint8))
+        fcv.set_adaptive_state(recast=True)
+        try:
+            second = renderer.render(layers=False).rgba
+        finally:
+            fcv.set_adaptive_state(recast=False)
+            renderer.adaptive.use_map(importance)
+    merged = np.where(recast[..., None], second, first)
+    return merged, recast, time.perf_counter() - t0
 
 
 def diagnostic_images(frame: AdaptiveFrame) -> dict[str, np.ndarray]:

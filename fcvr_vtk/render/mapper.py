@@ -103,6 +103,7 @@ class FocusContextVolume:
         self._step_scale = 1.0
         self.adaptive_view = 0
         self.importance_unit = 0
+        self.recast = False
         self.mapper.AddObserver("ErrorEvent", self._on_error)
         self.mapper.AddObserver(vtkCommand.VolumeMapperRenderStartEvent, self._on_render_start)
         self.mapper.AddObserver(vtkCommand.UpdateShaderEvent, self._on_shader_update)
@@ -191,6 +192,7 @@ class FocusContextVolume:
                 self.scene.adaptive,
                 self.adaptive_view,
                 self.importance_unit,
+                self.recast,
             )
         )
         custom = self.actor.GetShaderProperty().GetFragmentCustomUniforms()
@@ -224,11 +226,18 @@ class FocusContextVolume:
         self._step_scale = float(scale)
         self._set_uniforms()
 
-    def set_adaptive_state(self, view: int, importance_unit: int) -> None:
-        """The adaptive diagnostics mode (1: per-ray sampling class) and the importance map's
-        texture unit, both uniforms."""
-        self.adaptive_view = int(view)
-        self.importance_unit = int(importance_unit)
+    def set_adaptive_state(
+        self, view: int | None = None, importance_unit: int | None = None, recast: bool | None = None
+    ) -> None:
+        """Uniforms of adaptive sampling (None keeps a value): the diagnostics mode (1: the
+        per-ray sampling class), the importance map's texture unit, and the recast pass of the
+        check-after-the-loop variant."""
+        if view is not None:
+            self.adaptive_view = int(view)
+        if importance_unit is not None:
+            self.importance_unit = int(importance_unit)
+        if recast is not None:
+            self.recast = bool(recast)
         self._set_uniforms()
 
     # -- layers -----------------------------------------------------------------------------

@@ -104,7 +104,7 @@ class OffscreenRenderer(SceneHolder):
         return seconds
 
     @contextlib.contextmanager
-    def _same_frame(self) -> Iterator[None]:
+    def same_frame(self) -> Iterator[None]:
         """Extra passes of the last frame: the importance map and the frame timing stay."""
         self.adaptive.frozen = True
         if self.keeper is not None:
@@ -123,13 +123,13 @@ class OffscreenRenderer(SceneHolder):
         fcv = self.focus_context
         if not fcv.scene.adaptive.enabled or self.adaptive.uploaded is None:
             raise ValueError("sampling classes need a render with adaptive sampling on")
-        with self._same_frame():
-            fcv.set_adaptive_state(1, fcv.importance_unit)
+        with self.same_frame():
+            fcv.set_adaptive_state(view=1)
             try:
                 self._draw()
                 return classify_rays(read_rgba(self.window))
             finally:
-                fcv.set_adaptive_state(0, fcv.importance_unit)
+                fcv.set_adaptive_state(view=0)
 
     def time_frames(self, n: int = 3) -> list[float]:
         """Seconds of ``n`` final-image renders (after a warm-up render if none happened yet)."""
@@ -150,7 +150,7 @@ class OffscreenRenderer(SceneHolder):
             self.overlay.actor.SetVisibility(False)
             fcv.layer_mode = sa.LAYER_FOCUS_DIFFUSE
             try:
-                with self._same_frame():
+                with self.same_frame():
                     self._draw()
                     diffuse = read_rgba(self.window)
                     zwin = read_window_depth(self.window)

@@ -207,14 +207,20 @@ def uniforms(
 
 
 def sampling_uniforms(
-    features: ShaderFeatures, step_scale: float, adaptive, adaptive_view: int, importance_unit: int
+    features: ShaderFeatures,
+    step_scale: float,
+    adaptive,
+    adaptive_view: int,
+    importance_unit: int,
+    recast: bool = False,
 ) -> dict[str, UniformValue]:
     """The uniforms of the per-ray step and adaptive snippets that ``features`` include.
 
     ``step_scale`` is the frame's step as a multiple of the scene's (time-critical sampling);
     ``adaptive`` the scene's :class:`~fcvr_vtk.scene.Adaptive` section; ``adaptive_view`` 1
     writes the per-ray sampling class instead of the colour; ``importance_unit`` the texture
-    unit of the importance map.
+    unit of the importance map; ``recast`` makes the frame the recast pass of the
+    check-after-the-loop variant (only the rays the map marks, at the high rate).
     """
     values: dict[str, UniformValue] = {}
     if features.step_control:
@@ -226,6 +232,7 @@ def sampling_uniforms(
             fc_correction=int(adaptive.correction == "loop"),
             fc_adaptiveView=int(adaptive_view),
             fc_importance=int(importance_unit),
+            fc_recast=int(recast),
         )
     return values
 
@@ -233,7 +240,7 @@ def sampling_uniforms(
 #: every uniform :func:`sampling_uniforms` may set (removed when their feature is off)
 SAMPLING_UNIFORMS = (
     "fc_stepScale", "fc_lowRatio", "fc_alphaThreshold", "fc_correction", "fc_adaptiveView",
-    "fc_importance",
+    "fc_importance", "fc_recast",
 )
 
 
