@@ -1,1 +1,1 @@
-g_srcColor.a = 1.0 - pow(max(1.0 - min(computeOpacity(scalar) * fc_contextOpacityScale, 1.0), 0.0), fc_rayStep);  // Context: opacity scale, corrected for the ray's step
+g_srcColor.a = min(computeOpacity(scalar) * fc_contextOpacityScale, 1.0); if (fc_rayStep != 1.0) { g_srcColor.a = 1.0 - pow(max(1.0 - g_srcColor.a, 0.0), fc_rayStep); }  // Context: opacity scale, corrected for the ray's step
