@@ -15,8 +15,8 @@ front-facing surface, kept only where
 * the angle between v and the tangent plane is at least ``min_angle_deg`` (θ_c: close to a
   contour the radial curvature's zero is unstable and duplicates the contour), and
 * the dimensionless strength D_ŵ κ_r · ℓ² is at least ``min_strength`` (t_d; ℓ is the feature
-  size, half the diagonal of the volume's box, so that a shape gives the same strengths whatever
-  its sampling): weak zero crossings, where κ_r barely changes sign, are the flicker DeCarlo et
+  size, half the diagonal of the surface's bounding box, so that a shape gives the same
+  strengths whatever its sampling and the box around it): weak zero crossings, where κ_r barely changes sign, are the flicker DeCarlo et
   al. filter out.
 
 D_ŵ κ_r is the derivative of κ_r along ŵ = w/|w| on the surface, from the area-weighted gradient of

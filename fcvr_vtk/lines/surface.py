@@ -82,9 +82,10 @@ class IsoSurface:
     suggestive_tile_start : (T + 1,) int64
         The same per tile.
     feature_size : float
-        ℓ (mm), half the diagonal of the volume's box (the radius the camera frames): the unit of
-        the dimensionless suggestive strength D_ŵ κ_r · ℓ², which is then the same for a shape
-        whatever its sampling.
+        ℓ (mm), half the diagonal of the surface's bounding box: the unit of the dimensionless
+        suggestive strength D_ŵ κ_r · ℓ², which is then the same for a shape whatever its
+        sampling, its size and the box around it (padding or cropping empty space around the
+        object changes nothing; 1 for an empty surface).
     gradient_median : float
         Median |∇f| over the vertices: the unit of the contour strength.
     seconds : float
@@ -129,7 +130,7 @@ class IsoSurface:
         return len(self.block_start) - 1
 
     @classmethod
-    def empty(cls, feature_size: float, reason: str) -> IsoSurface:
+    def empty(cls, reason: str) -> IsoSurface:
         f3, i0 = np.zeros((0, 3), np.float32), np.zeros(0, np.int64)
         return cls(
             points=f3,
@@ -158,7 +159,7 @@ class IsoSurface:
             suggestive_faces=i0,
             suggestive_block_start=np.zeros(1, np.int64),
             suggestive_tile_start=np.zeros(1, np.int64),
-            feature_size=feature_size,
+            feature_size=1.0,
             gradient_median=1.0,
             empty_reason=reason,
         )
@@ -256,13 +257,12 @@ def build_surface(
     t0 = time.perf_counter()
     volume = volume.right_handed()
     iso = float(iso)
-    feature = float(np.linalg.norm(np.ptp(volume.corners, axis=0)) / 2) or 1.0
     reason = _check(volume, iso)
     if reason:
-        return IsoSurface.empty(feature, reason)
+        return IsoSurface.empty(reason)
     pts, faces = _mesh(volume, iso, threads)
     if len(faces) == 0:
-        return IsoSurface.empty(feature, f"the volume has no isosurface at {iso:g}")
+        return IsoSurface.empty(f"the volume has no isosurface at {iso:g}")
     lo, hi = volume.value_range
     min_gradient = 1e-6 * (hi - lo) / max(volume.spacing)
     sigma = min(volume.spacing) if sigma is None else float(sigma)
@@ -272,7 +272,7 @@ def build_surface(
     )
     faces = mesh.valid_faces(faces, valid)
     if len(faces) == 0:
-        return IsoSurface.empty(feature, f"the isosurface at {iso:g} has no defined normal")
+        return IsoSurface.empty(f"the isosurface at {iso:g} has no defined normal")
     order, start, tiles = _blocks(pts, faces, volume.dimensions)
     faces, used = mesh.renumber(faces[order], len(pts))
     points = mesh.to_world(
@@ -280,6 +280,7 @@ def build_surface(
         np.asarray(volume.direction, float),
     )
     del pts
+    feature = float(np.linalg.norm(np.ptp(points, axis=0)) / 2) or 1.0
     normals, shape, k1, k2, gmag = (x[used] for x in (normals, shape, k1, k2, gmag))
 
     def bounded():
