@@ -8,9 +8,11 @@ shader. The gradient-magnitude modulation uses VTK's own gradient opacity.
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..scene import Context
 
-__all__ = ["color_function", "opacity_function", "gradient_opacity_function", "apply_context"]
+__all__ = ["color_function", "scaled_opacity", "opacity_function", "gradient_opacity_function", "apply_context"]
 
 # Rec. 709 luma weights: the grey a colour desaturates towards
 _LUMA = (0.2126, 0.7152, 0.0722)
@@ -28,13 +30,38 @@ def color_function(context: Context, desaturation: float):
     return ctf
 
 
+def scaled_opacity(alpha, scale: float):
+    """The context opacity scale ``scale`` applied to opacity ``alpha``: 1 − (1 − α)^s.
+
+    Step-invariant: VTK corrects a table opacity for the sample distance Δ as 1 − (1 − α)^Δ
+    (unit distance 1 mm), and the two powers commute, so scaling before the correction (baked
+    into the function) and after it (the shader's uniform) give the same image at every step,
+    which min(s·α, 1) does not. Scale 0 is fully transparent.
+    """
+    alpha = np.clip(np.asarray(alpha, float), 0.0, 1.0)
+    if scale <= 0:
+        return np.zeros_like(alpha)
+    return 1.0 - (1.0 - alpha) ** scale
+
+
+#: points per segment of a baked scaled opacity function (1 − (1 − α)^s is not linear in α)
+_BAKED_POINTS = 16
+
+
 def opacity_function(context: Context, scale: float):
-    """A ``vtkPiecewiseFunction`` of the context opacities times ``scale`` (max 1)."""
+    """A ``vtkPiecewiseFunction`` of the context opacities scaled by ``scale``
+    (:func:`scaled_opacity`; each segment sampled at :data:`_BAKED_POINTS` points unless the
+    scale is 1)."""
     from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
 
+    points = np.asarray(context.opacity_points, float).reshape(-1, 2)
+    if scale != 1.0 and len(points) > 1:
+        t = np.linspace(0.0, 1.0, _BAKED_POINTS, endpoint=False)[None, :, None]
+        inner = points[:-1, None] + t * (points[1:, None] - points[:-1, None])
+        points = np.vstack([inner.reshape(-1, 2), points[-1:]])
     otf = vtkPiecewiseFunction()
-    for value, alpha in context.opacity_points:
-        otf.AddPoint(value, min(1.0, alpha * scale))
+    for value, alpha in zip(points[:, 0], scaled_opacity(points[:, 1], scale)):
+        otf.AddPoint(float(value), float(alpha))
     return otf
 
 
