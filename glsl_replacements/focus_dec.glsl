@@ -7,13 +7,15 @@ bool fc_seeking = true;        // still looking for the first crossing along thi
 bool fc_hit = false;           // the sample loop stopped at a crossing
 vec3 fc_belowPos = vec3(0.0);  // last sample below the isovalue (texture coordinates)
 vec3 fc_abovePos = vec3(0.0);  // first sample at or above it
-float fc_belowValue = 0.0;     // the value at fc_belowPos; not below fc_isoN: not fetched
+float fc_belowValue = 0.0;     // the value at fc_belowPos; fc_isoN: not fetched (box entry, skipped)
 float fc_aboveValue = 0.0;     // the value at fc_abovePos
 float fc_focusDepth = -1.0;    // window depth of the refined hit, -1 when none
 float fc_facing = 1.0;         // |N.V| at the hit
 float fc_pixelMM = 0.0;        // size of a pixel at the hit's depth, in mm
 mat4 fc_texToView;             // texture coordinates -> eye, set per ray
 vec4 fc_raw = vec4(0.0);       // the current sample, as fetched from the volume texture
+vec4 fc_held = vec4(0.0);      // the saturated context, set aside while the focus is sought
+bool fc_holding = false;       // fc_held holds the ray's colour (see focus_saturation.glsl)
 
 float fc_value(vec3 p)
 {
@@ -27,4 +29,28 @@ float fc_windowDepth(vec3 p)
   float ndcZ = clip.z / clip.w;
   return 0.5 * (gl_DepthRange.far - gl_DepthRange.near) * ndcZ +
     0.5 * (gl_DepthRange.far + gl_DepthRange.near);
+}
+
+// A crossing between the last sample below the isovalue and the point where the ray ends (the
+// box exit or the depth buffer's surface), which the sample loop cannot see: tested at that
+// end point, which becomes the bracket's upper end.
+bool fc_crossingAtEnd()
+{
+  vec3 bound = mix(in_texMin[0], in_texMax[0], step(0.0, g_dirStep));
+  vec3 toBound = mix(vec3(1e30), (bound - fc_belowPos) / g_dirStep, notEqual(g_dirStep, vec3(0.0)));
+  float toEnd = min(min(toBound.x, toBound.y), toBound.z);
+  toEnd = min(toEnd, dot(g_terminatePos - fc_belowPos, g_dirStep) / dot(g_dirStep, g_dirStep));
+  if (!(toEnd > 0.0))
+  {
+    return false;
+  }
+  vec3 end = fc_belowPos + min(toEnd, 1.0) * g_dirStep;
+  float v = fc_value(end);
+  if (v < fc_isoN)
+  {
+    return false;
+  }
+  fc_abovePos = end;
+  fc_aboveValue = v;
+  return true;
 }

@@ -1,13 +1,31 @@
     // Focus: refine and shade the hit outside the sample loop, then end the ray or resume it.
+    if (fc_holding)
+    {
+      g_fragColor = fc_held;  // the context that saturated while the focus was sought
+      fc_holding = false;
+    }
+    if (fc_seeking && !fc_hit)
+    {
+      fc_hit = fc_crossingAtEnd();  // between the last sample and the end of the ray
+    }
     if (!fc_hit)
     {
       break;
     }
     fc_hit = false;
     fc_seeking = false;
-    vec3 fc_p = fc_refine(fc_belowPos, fc_abovePos);
+    if (fc_belowValue == fc_isoN)
+    {
+      fc_belowValue = fc_value(fc_belowPos);  // the bracket starts at the box entry
+    }
+    // Where the volume's box cuts the object (the ray enters at or above the isovalue) the hit
+    // is the entry point and its normal that of the box face: the field's gradient there is
+    // tangent to the cut.
+    bool fc_cap = fc_belowValue >= fc_isoN;
+    vec3 fc_p = fc_cap ? fc_belowPos : fc_refine(fc_belowPos, fc_abovePos);
     vec3 fc_diffuseRGB;
-    vec3 fc_rgb = fc_shadeHit(fc_p, fc_diffuseRGB);
+    vec3 fc_rgb = fc_shadeHit(fc_p, fc_cap ? fc_entryGradient(fc_p) : fc_eyeGradient(fc_p),
+                              fc_diffuseRGB);
     // The depth written lies behind the hit by fc_depthBias mm plus, like a slope-scaled polygon
     // offset, the depth the surface spans over fc_depthSlope pixels (large where the surface is
     // seen edge-on), so lines drawn on the surface pass the depth test; 0 and 0 give the exact depth.

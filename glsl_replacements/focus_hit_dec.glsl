@@ -1,9 +1,38 @@
 // Shade the refined focus hit at p (texture coordinates), once per ray.
-// The gradient is taken in texture space and carried to eye space with the inverse transpose
+// Gradients are taken in texture space and carried to eye space with the inverse transpose
 // of the texture-to-eye matrix, which holds the voxel spacing and the direction matrix.
-vec3 fc_shadeHit(vec3 p, out vec3 diffuse)
+vec3 fc_toEye(vec3 gTex)
 {
-  vec3 gEye = transpose(inverse(mat3(fc_texToView))) * fc_gradient(p);
+  return transpose(inverse(mat3(fc_texToView))) * gTex;
+}
+
+vec3 fc_eyeGradient(vec3 p)
+{
+  return fc_toEye(fc_gradient(p));
+}
+
+// A gradient (pointing into the object) at a box-entry hit p: across the face of the volume's
+// box the ray entered through (the face p lies on, within 1 % of a voxel, that the ray enters).
+// Zero where p lies on no such face (the near plane cut the box: the cap faces the viewer).
+vec3 fc_entryGradient(vec3 p)
+{
+  vec3 toMin = (p - in_texMin[0]) / in_cellStep[0];
+  vec3 toMax = (in_texMax[0] - p) / in_cellStep[0];
+  vec3 gap = mix(toMax, toMin, step(0.0, g_dirStep));  // distance to the face entered per axis
+  gap = mix(vec3(1e30), abs(gap), notEqual(g_dirStep, vec3(0.0)));
+  int axis = gap.x <= gap.y && gap.x <= gap.z ? 0 : (gap.y <= gap.z ? 1 : 2);
+  if (gap[axis] > 0.01)
+  {
+    return vec3(0.0);
+  }
+  vec3 g = vec3(0.0);
+  g[axis] = sign(g_dirStep[axis]);
+  return fc_toEye(g);
+}
+
+// gEye: a gradient in eye space (towards higher values); zero: the normal faces the viewer.
+vec3 fc_shadeHit(vec3 p, vec3 gEye, out vec3 diffuse)
+{
   vec4 pEye = fc_texToView * vec4(p, 1.0);
   bool perspective = in_projectionMatrix[2][3] != 0.0;
   vec3 V = perspective ? normalize(-pEye.xyz / pEye.w) : vec3(0.0, 0.0, 1.0);

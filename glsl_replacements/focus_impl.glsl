@@ -1,10 +1,12 @@
     // Focus: stop the sample loop at the first sample at or above the isovalue. The sample is
-    // fetched once: VTK's compositing below reads fc_raw (see shared_fetch.glsl).
+    // fetched once: VTK's compositing below reads fc_raw (see shared_fetch.glsl). A sample VTK
+    // skips (g_skip: cropped away) is not part of the surface: it is not tested, and a crossing
+    // right after it starts there with its value unknown, like one at the box entry (a cap).
     fc_raw = texture3D(in_volume[0], g_dataPos);
     if (fc_seeking)
     {
-      float fc_v = fc_raw.r * in_volume_scale[0].r + in_volume_bias[0].r;
-      if (fc_v >= fc_isoN)
+      float fc_v = g_skip ? fc_isoN : fc_raw.r * in_volume_scale[0].r + in_volume_bias[0].r;
+      if (!g_skip && fc_v >= fc_isoN)
       {
         fc_hit = true;
         fc_abovePos = g_dataPos;
@@ -14,4 +16,5 @@
       fc_belowPos = g_dataPos;
       fc_belowValue = fc_v;
     }
-    g_skip = g_skip || fc_layerMode != 0;  // the layer passes draw no context
+    // the layer passes draw no context, nor does a ray whose context saturated while seeking
+    g_skip = g_skip || fc_layerMode != 0 || fc_holding;

@@ -21,12 +21,9 @@ vec3 fc_refine(vec3 below, vec3 above)
   {
     return above;
   }
-  // the bracket ends' values come from the sample loop, except at the box entry
-  float fa = (fc_belowValue < fc_isoN ? fc_belowValue : fc_value(below)) - fc_isoN;
-  if (!(fa < 0.0))
-  {
-    return below;  // the ray entered at or above the isovalue (e.g. a plateau at the box face)
-  }
+  // the bracket ends' values: fa < 0 <= fb (a ray entering at or above the isovalue is a cap,
+  // not refined)
+  float fa = fc_belowValue - fc_isoN;
   float fb = fc_aboveValue - fc_isoN;
   float lengthVox = length((above - below) / in_cellStep[0]);
   float ta = 0.0;

@@ -64,8 +64,10 @@ def _centre(result) -> np.ndarray:
     return result.rgba[h // 2 - 1 : h // 2 + 1, w // 2 - 1 : w // 2 + 1, :3].reshape(-1, 3).mean(0)
 
 
-def test_tone_colour_matches_eq_3_4(renderer) -> None:
-    """At the centre pixel the normal faces the eye, N = (0, 0, 1): t = (1 + L.z) / 2."""
+def test_tone_colour_follows_the_texts_convention_warm_towards_the_light(renderer) -> None:
+    """The convention of the thesis's text around Eq 3.4 (surfaces facing the light are warm),
+    not the equation as printed: at the centre pixel the normal faces the eye, N = (0, 0, 1),
+    and t = (1 + L.z) / 2 weights the warm colour."""
     focus = renderer.scene.focus
     saved = focus.to_dict()
     focus.shading, focus.warm, focus.cool = "tone", (1.0, 0.6, 0.0), (0.0, 0.2, 0.8)

@@ -128,29 +128,38 @@ def test_gradient_opacity_modulation_renders() -> None:
     assert np.abs(result.rgba.astype(float) - plain).max() > 10
 
 
-def test_direction_matrix_and_anisotropy_are_respected() -> None:
-    """A sphere sampled on a rotated, anisotropic grid (2 x 1 x 3 mm, axes turned 30° and 20°):
-    depth and normals still match the world-space sphere."""
+@pytest.mark.parametrize(
+    "spacing, shape_ijk, radius",
+    [((2.0, 1.0, 3.0), (24, 48, 16), 14.0), ((2.0, 1.0, 0.5), (33, 65, 49), 10.0)],
+    ids=["46x47x45mm", "64x64x24mm"],
+)
+def test_direction_matrix_and_anisotropy_are_respected(spacing, shape_ijk, radius) -> None:
+    """A sphere sampled on a rotated, anisotropic grid (axes turned 30° and 20°), in a nearly
+    cubic box and in a strongly non-cubic one (64 x 64 x 24 mm: there the gradient carried to
+    the eye with the texture-to-eye matrix instead of its inverse transpose is tilted): depth
+    and normals still match the world-space sphere."""
     a, b = np.radians(30.0), np.radians(20.0)
     rz = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
     rx = np.array([[1, 0, 0], [0, np.cos(b), -np.sin(b)], [0, np.sin(b), np.cos(b)]])
     direction = rz @ rx
-    spacing = np.array([2.0, 1.0, 3.0])
-    shape_ijk = (24, 48, 16)
+    spacing = np.asarray(spacing)
     origin = -direction @ (spacing * (np.array(shape_ijk) - 1) / 2)  # grid centred on 0
     grid = Volume(np.zeros(shape_ijk[::-1], np.float32), spacing, origin, direction)
     k, j, i = np.indices(shape_ijk[::-1])
     world = grid.index_to_world(np.stack([i, j, k], axis=-1).reshape(-1, 3))
-    field = (14.0 - np.linalg.norm(world, axis=1)).reshape(shape_ijk[::-1]).astype(np.float32)
+    field = (radius - np.linalg.norm(world, axis=1)).reshape(shape_ijk[::-1]).astype(np.float32)
     volume = Volume(field, spacing, origin, direction)
-    with OffscreenRenderer(volume, sphere_scene(step=0.5), SIZE) as r:
-        depth_err = ray_depth_error(r.render(), np.zeros(3), 14.0)
+    scene = sphere_scene(step=0.5)
+    scene.camera.azimuth, scene.camera.elevation, scene.camera.zoom = 35.0, 25.0, 1.6
+    with OffscreenRenderer(volume, scene, SIZE) as r:
+        depth_err = ray_depth_error(r.render(), np.zeros(3), radius)
         normals, result = eye_normals(r)
     hit = result.focus_mask
     err = angle_deg(normals[hit], analytic_eye_normals(result, np.zeros(3))[hit])
     assert hit.sum() > 300
     assert np.median(depth_err) <= 0.15  # mm; trilinear bending across 3 mm voxels
     assert np.median(err) <= 3.0, np.median(err)
+    assert np.percentile(err, 90) <= 6.0, np.percentile(err, 90)
 
 
 def test_volume_longer_than_the_texture_limit_is_drawn_with_a_warning() -> None:

@@ -80,3 +80,33 @@ def test_lines_off_the_surface_in_front_show_and_layers_are_clean(renderer) -> N
     plain = renderer.render()
     assert np.allclose(plain.focus_depth, result.focus_depth, equal_nan=True)
     assert plain.lines_rgba is None
+
+
+def red_pixels(rgba: np.ndarray) -> int:
+    rgb = rgba[..., :3].astype(int)
+    return int(((rgb[..., 0] > 150) & (rgb[..., 1] < 80) & (rgb[..., 2] < 80)).sum())
+
+
+def test_lines_behind_the_focus_stay_hidden_behind_a_saturating_context() -> None:
+    """An opaque context shell around the sphere ends VTK's rays before the focus (early ray
+    termination). The lines are still tested against the focus depth: hidden behind the focus,
+    shown in front of it, never covered by the context (blending focus -> context -> lines)."""
+    scene = sphere_scene(step=0.5)
+    scene.lines.color, scene.lines.width = (1.0, 0.0, 0.0), 2.0
+    with OffscreenRenderer(sphere_distance(48, RADIUS), scene, SIZE) as r:
+        counts = {}
+        for shell in (False, True):
+            r.scene.context.opacity_points = (
+                ((-30.0, 0.0), (-7.0, 0.0), (-6.0, 1.0), (-2.0, 1.0), (-1.0, 0.0))
+                if shell
+                else ((-30.0, 0.0), (0.0, 0.0))
+            )
+            for name, lines in (("far", on_sphere(+0.6)), ("near", on_sphere(-0.6))):
+                r.set_lines(lines)
+                result = r.render()
+                counts[shell, name] = red_pixels(result.rgba)
+                if shell:
+                    assert np.all(result.rgba[..., 3][result.focus_mask] == 255)
+    assert counts[True, "far"] == counts[False, "far"] == 0
+    assert counts[False, "near"] > 100
+    assert counts[True, "near"] >= 0.9 * counts[False, "near"]

@@ -7,6 +7,12 @@ the surface is seen edge-on), so lines lying on the surface pass. The lines are 
 a second ``vtkRenderer`` on layer 1 of the same window, sharing the camera, that keeps the
 window's colour and depth buffers: they are composited after the whole volume (the context never
 covers them) and depth-tested against the focus surface (hidden where it is in front of them).
+
+The blending order is focus -> context -> lines: a line's visibility depends on the focus alone,
+never on the context. Where the context saturates before the focus (VTK's early ray termination
+would end the ray there, leaving no focus depth) the ray keeps seeking the focus without
+compositing (``focus_saturation.glsl``), so a line behind the focus stays hidden and one in front
+of it shows over the opaque context, exactly as where the context is clear.
 """
 
 from __future__ import annotations

@@ -141,6 +141,7 @@ def replacements(features: ShaderFeatures) -> list[Replacement]:
             exit_.append("adaptive_focus_exit.glsl")
         exit_.append("focus_exit.glsl")
         reps += [
+            Replacement("DepthPass::Impl", read_snippet("focus_saturation.glsl"), "before"),
             Replacement("DepthPass::Exit", read_snippet("focus_depth_exit.glsl"), "after"),
             _post("shared_fetch"),
         ]
