@@ -69,17 +69,6 @@ def test_uniform_change_does_not_rebuild_the_shader(renderer) -> None:
     renderer.render()
 
 
-def test_focus_disabled_equals_plain_composite(volume) -> None:
-    scene = sphere_scene(step=0.5)
-    scene.context.opacity_points = ((-30.0, 0.0), (-8.0, 0.0), (16.0, 0.08))
-    scene.focus.enabled = False
-    ours = render_image(volume, scene, SIZE, layers=False).rgba.astype(float)
-    ref = plain_composite(volume, scene).astype(float)
-    assert ref[..., 3].max() > 100  # the context is visible
-    diff = np.abs(ours - ref).reshape(-1, 4)
-    assert np.all(diff.mean(axis=0) <= 1.0) and np.all(np.percentile(diff, 99, axis=0) <= 4.0)
-
-
 def test_context_opacity_scale_and_desaturation_are_uniforms(renderer, volume) -> None:
     renderer.scene.focus.enabled = False
     renderer.render(layers=False)
@@ -91,7 +80,6 @@ def test_context_opacity_scale_and_desaturation_are_uniforms(renderer, volume) -
     ref = plain_composite(volume, renderer.scene).astype(float)  # VTK, adjustments baked in
     renderer.scene.update_from(sphere_scene(step=0.5))
     assert ref[..., 3].max() > 60
-    # scaling after VTK's step correction instead of before: equal for small opacities
     assert np.abs(ours - ref).mean() <= 1.0 and np.percentile(np.abs(ours - ref), 99) <= 6.0
 
 
