@@ -1,5 +1,5 @@
-"""The basic rendering path: layers, uniforms without rebuilds, plain-composite equality,
-compile-failure fallback, the plotter handle."""
+"""The basic rendering path: layers, uniforms without rebuilds, compile-failure fallback, the
+plotter handle."""
 
 from __future__ import annotations
 
