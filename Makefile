@@ -4,7 +4,7 @@ PY     := $(VENV)/bin/python
 SAMPLE ?= ct-abdomen
 PYTEST_ARGS ?=
 
-.PHONY: run test bench clean-venv
+.PHONY: run test bench mutants clean-venv
 
 $(VENV)/.installed: pyproject.toml
 	@test -x $(PY) || python3 -m venv $(VENV)
@@ -21,6 +21,16 @@ test: $(VENV)/.installed
 	  xvfb-run -a -s "-screen 0 1280x1024x24" $(PY) -m pytest $(PYTEST_ARGS); \
 	else \
 	  $(PY) -m pytest $(PYTEST_ARGS); \
+	fi
+
+# The mutation harness (mutants/): each wrong version of the maths must fail its tests; writes
+# docs/mutants.md. Slow (one test run per mutant): not part of `make test`, which only checks
+# that every mutant still applies (tests/test_mutants.py).
+mutants: $(VENV)/.installed
+	@if [ -z "$${DISPLAY:-}" ] && command -v xvfb-run >/dev/null; then \
+	  xvfb-run -a -s "-screen 0 1280x1024x24" $(PY) mutants/run.py $(MUTANTS); \
+	else \
+	  $(PY) mutants/run.py $(MUTANTS); \
 	fi
 
 bench: $(VENV)/.installed
