@@ -1,1 +1,1 @@
-g_srcColor.a = min(computeOpacity(scalar) * fc_contextOpacityScale, 1.0); if (fc_rayStep != 1.0) { g_srcColor.a = 1.0 - pow(max(1.0 - g_srcColor.a, 0.0), fc_rayStep); }  // Context: opacity scale, corrected for the ray's step
+float fc_e = fc_contextOpacityScale * fc_rayStep; g_srcColor.a = computeOpacity(scalar); if (fc_e != 1.0) { g_srcColor.a = fc_e > 0.0 ? 1.0 - pow(max(1.0 - g_srcColor.a, 0.0), fc_e) : 0.0; }  // Context: opacity scale s and the ray's step, step-invariant: 1 - (1 - a)^(s * step), no pow when s * step = 1

@@ -65,6 +65,19 @@ def test_the_opacity_scale_is_step_invariant_in_the_shader_and_the_baked_path(sl
     assert abs(ours - unscaled) <= 1.0
 
 
+def test_the_opacity_scale_is_step_invariant_with_per_ray_step_control(slab):
+    """The per-ray step variant of the opacity (time-critical and adaptive sampling): the
+    shader's step x2 and x4 of a 0.5-voxel sample distance give the same slab (the first sample
+    lies 0.5 mm into the box, then every 1 or 2 mm: 4 or 2 samples in the slab)."""
+    expected = 255 * (1 - (1 - ALPHA) ** (SCALE * (SLAB[1] - SLAB[0])))
+    with OffscreenRenderer(slab, slab_scene(0.5), SIZE) as r:
+        r.focus_context.step_control = True
+        for factor in (2.0, 4.0):
+            r.focus_context.step_scale = factor
+            got = centre_alpha(r.render(layers=False).rgba)
+            assert abs(got - expected) <= 2.0, (factor, got, expected)
+
+
 def test_the_focus_is_blended_under_the_context_in_front_of_it() -> None:
     """A semi-transparent shell around the opaque sphere. At the centre pixel: colour =
     C_front + (1 - a_front) * focus; a_front from the context alone, whose centre ray crosses
