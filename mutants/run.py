@@ -1,8 +1,9 @@
 """The mutation harness: apply each mutant of ``mutants.toml`` to a copy of the project, run its
-tests, report killed / survived, and write the score to ``docs/mutants.md``.
+tests, report killed / survived, and write the score to ``docs/mutants.md`` (the latest result
+of each mutant is kept in ``mutants/results.json``).
 
     python mutants/run.py                  # every mutant (make mutants)
-    python mutants/run.py dw-kr-sign ...   # some of them
+    python mutants/run.py dw-kr-sign ...   # some of them (their results are updated)
     python mutants/run.py --check          # only check that every mutant still applies
 
 The copy lives in a temporary folder and is imported instead of the editable install (through
@@ -17,6 +18,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import datetime
+import json
 import os
 import shutil
 import subprocess
@@ -29,6 +31,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 DEFINITIONS = ROOT / "mutants" / "mutants.toml"
 REPORT = ROOT / "docs" / "mutants.md"
+#: the latest result of every mutant run (a run of some mutants updates theirs)
+RESULTS = ROOT / "mutants" / "results.json"
 #: the project's folders copied, and the import names they are installed under (pyproject.toml)
 PACKAGES = {"fcvr_vtk": "fcvr_vtk", "app": "fcvr_app", "glsl_replacements": "fcvr_glsl",
             "resources": "fcvr_resources"}
@@ -191,12 +195,13 @@ def run(mutants: list[Mutant], log=print) -> list[dict]:
     return results
 
 
-def report(mutants: list[Mutant], results: list[dict], load: str) -> str:
-    """The markdown of ``docs/mutants.md``."""
-    by_id = {r["id"]: r for r in results}
+def report(mutants: list[Mutant], by_id: dict[str, dict]) -> str:
+    """The markdown of ``docs/mutants.md`` from the latest result of each mutant."""
+    results = [by_id[m.id] for m in mutants if m.id in by_id]
     killed = sum(r["status"] == "killed" for r in results)
     equivalent = sum(r["status"] == "equivalent" for r in results)
     tested = len(results) - equivalent
+    runs = sorted({f"{r['date']} (load {r['load']})" for r in results})
     lines = [
         "# Mutation score",
         "",
@@ -208,7 +213,7 @@ def report(mutants: list[Mutant], results: list[dict], load: str) -> str:
         "code.",
         "",
         f"**{killed} of {tested} mutants killed**, {equivalent} equivalent "
-        f"({len(results)} in all); run {datetime.date.today().isoformat()}, load {load}.",
+        f"({len(results)} of {len(mutants)} defined have a result); runs: {', '.join(runs)}.",
         "",
         "| mutant | file | the mistake | tests | result | s |",
         "|---|---|---|---|---|---|",
@@ -248,10 +253,16 @@ def main(argv: list[str] | None = None) -> int:
     except HarnessError as exc:
         print(f"mutants: {exc}", file=sys.stderr)
         return 2
-    if not args.ids:
-        load_avg = ", ".join(f"{x:.1f}" for x in os.getloadavg())
-        REPORT.write_text(report(mutants, results, load_avg), encoding="utf-8")
-        print(f"wrote {REPORT.relative_to(ROOT)}")
+    stamp = {
+        "date": datetime.date.today().isoformat(),
+        "load": ", ".join(f"{x:.1f}" for x in os.getloadavg()),
+    }
+    latest = json.loads(RESULTS.read_text(encoding="utf-8")) if RESULTS.exists() else {}
+    latest = {k: v for k, v in latest.items() if k in {m.id for m in mutants}}
+    latest.update({r["id"]: {**r, **stamp} for r in results})
+    RESULTS.write_text(json.dumps(latest, indent=1, sort_keys=True) + "\n", encoding="utf-8")
+    REPORT.write_text(report(mutants, latest), encoding="utf-8")
+    print(f"wrote {REPORT.relative_to(ROOT)} and {RESULTS.relative_to(ROOT)}")
     survived = [r["id"] for r in results if r["status"] not in ("killed", "equivalent")]
     print(f"{len(results) - len(survived)} of {len(results)} killed or equivalent"
           + (f"; not killed: {', '.join(survived)}" if survived else ""))

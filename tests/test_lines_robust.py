@@ -107,8 +107,19 @@ def test_real_ct_both_kinds_no_nan_thread_independent(ct_head):
 
 
 def test_block_culling_never_changes_the_output(monkeypatch):
+    """Also from an eye close to the surface, where the view vectors spread widely over a
+    block (a cull that ignores that spread loses lines there)."""
+    from vtkmodules.vtkRenderingCore import vtkCamera
+
     ex = LineExtractor(torus_distance(64), 0.0)
-    cameras = [Camera(azimuth=30, elevation=20), Camera(azimuth=80, elevation=-10, parallel=True)]
+    close = vtkCamera()
+    close.SetPosition(0.0, -40.0, 0.0)
+    close.SetFocalPoint(0.0, 0.0, 0.0)
+    cameras = [
+        Camera(azimuth=30, elevation=20),
+        Camera(azimuth=80, elevation=-10, parallel=True),
+        close,
+    ]
     culled = [ex.extract(c) for c in cameras]
     every = lambda surface, e, sp: (np.ones(surface.tiles.count, bool),) * 2  # noqa: E731
     monkeypatch.setattr(extract_module, "cluster_visibility", every)
