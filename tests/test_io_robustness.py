@@ -10,6 +10,7 @@ from __future__ import annotations
 import re
 import warnings
 
+import numpy as np
 import pytest
 import SimpleITK as sitk
 from conftest import SHARED_DATA
@@ -84,3 +85,32 @@ def test_codec_complaints_while_scanning_are_not_printed(capfd, shared_data, tmp
     found = scan_dicom(tmp_path)
     assert found.series and not found.unreadable
     assert capfd.readouterr().err == ""
+
+
+def test_vti_extent_not_at_zero_is_placed_with_the_direction(tmp_path):
+    """A .vti whose extent starts at (2, 3, 4), on a rotated grid: voxel 0 of the volume is the
+    extent's first point, origin + D (spacing * start), and VTK's own world point of it."""
+    from vtkmodules.util import numpy_support
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+    from vtkmodules.vtkIOXML import vtkXMLImageDataWriter
+
+    c, s = np.cos(np.radians(30)), np.sin(np.radians(30))
+    direction = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    image = vtkImageData()
+    image.SetExtent(2, 9, 3, 8, 4, 7)
+    image.SetSpacing(0.5, 1.0, 2.0)
+    image.SetOrigin(10.0, -5.0, 3.0)
+    image.SetDirectionMatrix(direction.ravel())
+    values = np.arange(8 * 6 * 4, dtype=np.float32)
+    image.GetPointData().SetScalars(numpy_support.numpy_to_vtk(values, deep=True))
+    path = tmp_path / "offset.vti"
+    writer = vtkXMLImageDataWriter()
+    writer.SetFileName(str(path))
+    writer.SetInputData(image)
+    writer.Write()
+    volume = load(path)
+    expected = np.zeros(3)
+    image.TransformIndexToPhysicalPoint(2, 3, 4, expected)
+    np.testing.assert_allclose(volume.index_to_world(np.zeros((1, 3)))[0], expected, atol=1e-9)
+    np.testing.assert_allclose(volume.origin, [10.0, -5.0, 3.0] + direction @ [1.0, 3.0, 8.0])
+    assert volume.array[0, 0, 0] == 0.0 and volume.dimensions == (8, 6, 4)

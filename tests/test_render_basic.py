@@ -148,7 +148,7 @@ def test_the_shader_fetches_each_sample_once(renderer) -> None:
     """The post replacement found VTK's sample fetch: the loop reads the shared fc_raw."""
     source = fragment_source(renderer)
     assert "scalar = fc_raw;" in source
-    assert "fc_contextOpacityScale) : 0.0;" in source and "fc_contextColor(computeColor(" in source
+    assert "fc_contextOpacityScale) : 0.0);" in source and "fc_contextColor(computeColor(" in source
     assert source.count("texture3D(in_volume[0], g_dataPos)") == 1  # ours, before the test
 
 

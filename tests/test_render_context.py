@@ -127,3 +127,21 @@ def test_our_shader_composites_the_context_as_vtk_does(focus_code) -> None:
     assert plain[..., 3].max() >= 254  # the context saturates (early ray termination) on some rays
     diff = np.abs(ours.rgba.astype(float) - plain).reshape(-1, 4)
     assert np.all(diff.mean(axis=0) <= 0.5) and np.all(np.percentile(diff, 99, axis=0) <= 2.0)
+
+
+@pytest.mark.parametrize("desaturation", [0.0, 0.7, 1.0])
+def test_desaturation_moves_the_context_colour_to_its_grey(slab, desaturation):
+    """A pure red slab: (1 - d) red + d Rec. 709 grey (0.2126), through our shader (uniform)
+    and VTK's with the desaturation baked in."""
+    scene = slab_scene(0.5)
+    scene.context.color_points = ((0.0, 1.0, 0.0, 0.0), (23.0, 1.0, 0.0, 0.0))
+    scene.context.desaturation = desaturation
+    expected = (1 - desaturation) * np.array([1.0, 0.0, 0.0]) + desaturation * 0.2126
+    ref = VTKReference(slab, scene, SIZE)
+    images = {"ours": render_image(slab, scene, SIZE, layers=False).rgba, "baked": ref.render()}
+    ref.close()
+    h, w = SIZE[1], SIZE[0]
+    for name, rgba in images.items():
+        centre = rgba[h // 2 - 4 : h // 2 + 4, w // 2 - 4 : w // 2 + 4].reshape(-1, 4).mean(0)
+        assert centre[3] > 100
+        assert np.allclose(centre[:3], expected * centre[3], atol=2.0), (name, centre, expected)
