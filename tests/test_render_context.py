@@ -86,7 +86,8 @@ def test_the_focus_is_blended_under_the_context_in_front_of_it() -> None:
     scene.context.opacity_points = ((-30.0, 0.0), (-7.0, 0.0), (-6.0, 0.15), (-2.0, 0.15), (-1.0, 0.0))
     scene.context.color_points = ((-30.0, 0.0, 0.0, 1.0), (0.0, 0.0, 0.0, 1.0))  # blue
     focus = scene.focus
-    focus.specular, focus.light_direction = 0.0, (0.0, 0.0, 1.0)
+    focus.specular = 0.0
+    scene.lighting.direction = (0.0, 0.0, 1.0)
     with OffscreenRenderer(sphere_distance(48, 16.0), scene, SIZE) as r:
         colours = {}
         for colour in ((0.0, 0.0, 0.0), (1.0, 0.5, 0.0)):

@@ -30,7 +30,8 @@ def cut_scene(shading: str = "phong"):
     scene = sphere_scene(step=1.0)
     scene.context.opacity_points = ((-30.0, 0.0), (30.0, 0.0))
     focus = scene.focus
-    focus.shading, focus.light_direction = shading, (0.0, 0.0, 1.0)  # a headlight
+    focus.shading = shading
+    scene.lighting.direction = (0.0, 0.0, 1.0)  # a headlight
     focus.color, focus.ambient, focus.diffuse, focus.specular = (1.0, 1.0, 1.0), 0.15, 0.6, 0.2
     focus.bands, focus.outline = 4, 0.3
     return scene
