@@ -1,4 +1,4 @@
-"""The focus panel: isovalue slider in data units, preset and shading choosers.
+"""The focus panel: isovalue slider in data units, preset, style and shading choosers.
 
 Widgets only write to the :class:`fcvr_vtk.scene.Scene` and follow it through its observer, so
 a change made from the console or a loaded session shows up here the same way.

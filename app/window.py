@@ -8,7 +8,8 @@ from pyvistaqt import QtInteractor
 import fcvr_vtk
 from fcvr_vtk import presets
 from fcvr_vtk.initial_scene import in_hounsfield_units, initial_scene
-from fcvr_vtk.scene import Adaptive, Lighting, Lines, Scene, TimeCritical
+from fcvr_vtk.scene import Adaptive, Lighting, Lines, Scene, Style, TimeCritical
+from fcvr_vtk.styles import apply_style, describe_style, style_names
 
 from .controls import ValueSlider, check, combo
 from .interaction_speed import InteractionSpeed
@@ -62,6 +63,11 @@ class MainWindow(QtWidgets.QMainWindow):
                 self.preset.setCurrentText(preset)
         self.shading = combo(SHADING_MODELS, self._set_shading)
         self.shading.setCurrentText(scene.focus.shading)
+        self.style = combo(style_names(), self._set_style)
+        for i, name in enumerate(style_names()):
+            self.style.setItemData(i, describe_style(name), QtCore.Qt.ItemDataRole.ToolTipRole)
+        with QtCore.QSignalBlocker(self.style):
+            self.style.setCurrentText(scene.style.name)
         self.contours = check("Contours", scene.lines.contours, self._set_line_kind("contours"))
         self.suggestive = check(
             "Suggestive contours", scene.lines.suggestive, self._set_line_kind("suggestive")
@@ -71,6 +77,7 @@ class MainWindow(QtWidgets.QMainWindow):
         form = QtWidgets.QFormLayout(panel)
         form.addRow("Focus isovalue", self.iso)
         form.addRow("Preset", self.preset)
+        form.addRow("Style", self.style)
         form.addRow("Shading", self.shading)
         form.addRow("Lines", self.contours)
         form.addRow("", self.suggestive)
@@ -145,14 +152,18 @@ class MainWindow(QtWidgets.QMainWindow):
         self.handle.focus_context.set_adaptive_state(view=int(on))
         self.view.render()
 
+    def _set_style(self, name: str) -> None:
+        apply_style(self.scene, name)
+
     def _set_preset(self, name: str) -> None:
         """Take the preset's look, fitted to the scan; the view, the line choices, the speed
-        settings and the lighting stay."""
+        settings, the lighting and the style stay."""
         chosen = initial_scene(self.volume, name)
         chosen.lines = Lines.from_dict(self.scene.lines.to_dict())
         chosen.time_critical = TimeCritical.from_dict(self.scene.time_critical.to_dict())
         chosen.adaptive = Adaptive.from_dict(self.scene.adaptive.to_dict())
         chosen.lighting = Lighting.from_dict(self.scene.lighting.to_dict())
+        chosen.style = Style.from_dict(self.scene.style.to_dict())
         self.scene.update_from(chosen, keep_camera=True)
 
     # -- scene -> widgets ----------------------------------------------------------------
@@ -163,6 +174,9 @@ class MainWindow(QtWidgets.QMainWindow):
         if path in ("", "focus") or path.startswith("focus.shading"):
             with QtCore.QSignalBlocker(self.shading):
                 self.shading.setCurrentText(self.scene.focus.shading)
+        if path in ("", "style") or path.startswith("style.name"):
+            with QtCore.QSignalBlocker(self.style):
+                self.style.setCurrentText(self.scene.style.name)
         tc = self.scene.time_critical
         with QtCore.QSignalBlocker(self.target_fps):
             self.target_fps.setValue(tc.target_fps)

@@ -3,8 +3,8 @@
 A :class:`Scene` holds eight sections: ``focus`` (the isosurface), ``context`` (the volume around
 it), ``sampling`` (the ray step), ``camera`` (:class:`fcvr_vtk.camera.Camera`), ``lines``
 (object-space line drawings), ``time_critical`` (holding a frame rate), ``adaptive``
-(image-space adaptive sampling) and ``lighting`` (the light, focus shadows, context ambient
-occlusion). Sections are dataclasses with no VTK or Qt object inside; every
+(image-space adaptive sampling), ``lighting`` (the light, focus shadows, context ambient
+occlusion) and ``style`` (NPR styles). Sections are dataclasses with no VTK or Qt object inside; every
 assignment is validated at once and raises :class:`~fcvr_vtk.errors.SceneError` naming the field.
 
 Observing changes
@@ -30,7 +30,8 @@ JSON
 ``scene.to_json()`` / ``Scene.from_json(text)`` round-trip the scene with a ``"version"`` key
 (:data:`SCENE_VERSION`); unknown keys and newer versions are refused with a clear message. Older
 versions are migrated step by step (:data:`_MIGRATIONS`): version 1 kept the light in
-``focus.light_direction``, version 2 moved it to ``lighting.direction``.
+``focus.light_direction``, version 2 moved it to ``lighting.direction``, version 3 added the
+``style`` section (an older scene has "No style").
 ``Scene.from_file(path)`` reads a scene file defensively (:mod:`fcvr_vtk.json_file`: a regular
 file of at most :data:`MAX_SCENE_BYTES`, UTF-8, bounded numbers and nesting); a transfer function
 holds at most :data:`MAX_POINTS` points.
@@ -69,10 +70,13 @@ __all__ = [
     "Lighting",
     "light_direction",
     "DEFAULT_LIGHT",
+    "Style",
     "Scene",
+    "EDGE_FILTERS",
+    "LINE_ORDERS",
 ]
 
-SCENE_VERSION = 2
+SCENE_VERSION = 3
 #: most points of one transfer function (colour, opacity, gradient opacity)
 MAX_POINTS = 4096
 #: largest scene file read (a scene with every list at MAX_POINTS fits well within it)
@@ -84,6 +88,8 @@ LINE_MODES = ("full", "interactive", "auto")
 CORRECTION_MODES = ("loop", "off")
 LIGHT_TYPES = ("directional", "point")
 AO_NEIGHBOURHOODS = (6, 26)
+EDGE_FILTERS = ("none", "sobel", "dog", "canny")
+LINE_ORDERS = ("lines-last", "lines-under-context")
 
 Color = tuple[float, float, float]
 Observer = Callable[[str], None]
@@ -616,6 +622,77 @@ class Lighting(_Section):
     ao_opacity: float = dataclasses.field(default=0.3, metadata=_check(_number(0.0, 1.0)))
 
 
+def _text(path: str, value: Any) -> str:
+    if not isinstance(value, str) or not value.strip():
+        raise SceneError(f"{path} must be a non-empty string, got {value!r}")
+    return value
+
+
+@dataclasses.dataclass(repr=False)
+class Style(_Section):
+    """Image-space NPR (thesis §3.2.2): edge lines from the focus, abstraction of the context.
+
+    A named style (:mod:`fcvr_vtk.styles`) sets these fields and some of ``lines`` and
+    ``focus``; any of them can be changed afterwards. Thresholds are for images in [0, 1].
+
+    Attributes
+    ----------
+    name : str
+        The style this section started from (e.g. ``"DoG / Suggestive contours"``); a label,
+        editing the fields does not change it.
+    edges : {"none", "sobel", "dog", "canny"}
+        The edge detector run on the focus-diffuse layer (no specular highlights, §3.3.4.1);
+        its lines are drawn in ``edge_color`` on the focus.
+    edge_color : (r, g, b)
+        Colour of the image-space lines.
+    sobel_threshold : float
+        Sobel edges: ``sqrt(Sx² + Sy²)`` above this (the magnitude reaches 4·√2 at a black to
+        white step).
+    dog_sigma, dog_threshold : float
+        DoG edges: ``|G_σ − G_1.6σ|`` at or above ``dog_threshold``, σ in pixels.
+    canny_sigma, canny_low, canny_high : float
+        Canny: blur σ in pixels, hysteresis thresholds on the Sobel magnitude of the blurred
+        image (scikit-image's units); a ``canny_high`` below ``canny_low`` acts as ``canny_low``.
+    canny_hysteresis : bool
+        Trace weak edges from strong ones (True); False keeps only the maxima at or above
+        ``canny_high`` (the thesis's GPU version).
+    kuwahara_radius : int
+        Kuwahara abstraction of the context with quadrants of ``(r+1)²`` pixels; 0 is off.
+    saturation : float in [0, 1]
+        Saturation variation of the context: HSV saturation times this; 1 is off.
+    order : {"lines-last", "lines-under-context"}
+        Compositing order: focus → context → lines (the thesis's choice, Fig 3.13: the lines
+        are never hidden), or focus → lines → context (the context in front covers them;
+        costs one more volume pass).
+    """
+
+    _section: ClassVar[str] = "style"
+
+    name: str = dataclasses.field(default="No style", metadata=_check(_text))
+    edges: str = dataclasses.field(default="none", metadata=_check(_choice(*EDGE_FILTERS)))
+    edge_color: Color = dataclasses.field(default=(0.0, 0.0, 0.0), metadata=_check(_color))
+    sobel_threshold: float = dataclasses.field(default=0.5, metadata=_check(_number(0.0, 8.0)))
+    dog_sigma: float = dataclasses.field(default=1.0, metadata=_check(_number(0.3, 16.0)))
+    dog_threshold: float = dataclasses.field(default=0.01, metadata=_check(_number(0.0, 1.0)))
+    canny_sigma: float = dataclasses.field(default=1.4, metadata=_check(_number(0.3, 16.0)))
+    canny_low: float = dataclasses.field(default=0.1, metadata=_check(_number(0.0, 8.0)))
+    canny_high: float = dataclasses.field(default=0.2, metadata=_check(_number(0.0, 8.0)))
+    canny_hysteresis: bool = dataclasses.field(default=True, metadata=_check(_flag))
+    kuwahara_radius: int = dataclasses.field(default=0, metadata=_check(_integer(0, 16)))
+    saturation: float = dataclasses.field(default=1.0, metadata=_check(_number(0.0, 1.0)))
+    order: str = dataclasses.field(default="lines-last", metadata=_check(_choice(*LINE_ORDERS)))
+
+    @property
+    def active(self) -> bool:
+        """Anything to do in image space (False: the frame is drawn as without a style)."""
+        return self.edges != "none" or self.abstracts
+
+    @property
+    def abstracts(self) -> bool:
+        """An abstraction filter is on (Kuwahara or saturation variation)."""
+        return self.kuwahara_radius > 0 or self.saturation < 1.0
+
+
 _SECTIONS: dict[str, type[_Section]] = {
     "focus": Focus,
     "context": Context,
@@ -625,6 +702,7 @@ _SECTIONS: dict[str, type[_Section]] = {
     "time_critical": TimeCritical,
     "adaptive": Adaptive,
     "lighting": Lighting,
+    "style": Style,
 }
 
 
@@ -639,13 +717,22 @@ def _light_to_lighting(data: dict[str, Any]) -> dict[str, Any]:
     return data
 
 
+def _no_style(data: dict[str, Any]) -> dict[str, Any]:
+    """Version 2 -> 3: the ``style`` section was added; a scene without one has the defaults
+    ("No style"), so the dict is unchanged."""
+    return data
+
+
 #: version v -> the function that turns a version-v scene dict into a version v + 1 one
-_MIGRATIONS: dict[int, Callable[[dict[str, Any]], dict[str, Any]]] = {1: _light_to_lighting}
+_MIGRATIONS: dict[int, Callable[[dict[str, Any]], dict[str, Any]]] = {
+    1: _light_to_lighting,
+    2: _no_style,
+}
 
 
 class Scene:
     """A focus + context scene: ``focus``, ``context``, ``sampling``, ``camera``, ``lines``,
-    ``time_critical``, ``adaptive``, ``lighting``.
+    ``time_critical``, ``adaptive``, ``lighting``, ``style``.
 
     Sections may be given as section objects or as dicts of their fields.
 
@@ -666,6 +753,7 @@ class Scene:
     time_critical: TimeCritical
     adaptive: Adaptive
     lighting: Lighting
+    style: Style
 
     def __init__(
         self,
@@ -677,6 +765,7 @@ class Scene:
         time_critical: TimeCritical | dict | None = None,
         adaptive: Adaptive | dict | None = None,
         lighting: Lighting | dict | None = None,
+        style: Style | dict | None = None,
     ) -> None:
         object.__setattr__(self, "_observers", [])
         object.__setattr__(self, "_muted", False)
@@ -689,6 +778,7 @@ class Scene:
             "time_critical": time_critical,
             "adaptive": adaptive,
             "lighting": lighting,
+            "style": style,
         }
         for name, value in given.items():
             setattr(self, name, _SECTIONS[name]() if value is None else value)

@@ -35,8 +35,12 @@
     if (fc_layerMode != 0)
     {
       // 1: the focus-only, diffusely lit layer, its alpha (1 + 254 x light fraction) / 255;
-      // 2: depth only (for the line layer).
-      g_fragColor = fc_layerMode == 1 ? vec4(fc_diffuseRGB, (1.0 + 254.0 * fc_lit) / 255.0) : vec4(0.0);
+      // 2: depth only (for the line layer);
+      // 3: the context in front of the focus (the ray ends at the hit, the focus not added).
+      if (fc_layerMode != 3)
+      {
+        g_fragColor = fc_layerMode == 1 ? vec4(fc_diffuseRGB, (1.0 + 254.0 * fc_lit) / 255.0) : vec4(0.0);
+      }
       break;
     }
     g_fragColor += (1.0 - g_fragColor.a) * fc_focusOpacity * vec4(fc_rgb, 1.0);

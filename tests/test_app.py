@@ -260,3 +260,26 @@ def test_following_the_camera_with_lines_keeps_the_gui_thread_free(window, qtbot
     assert len(moving) >= 3, "the lines did not follow the moving camera"
     assert max(moving) < 0.1
     assert spent[-1][1] == "full" and spent[-1][0] < 0.1  # the still frame's full extraction
+
+
+def test_the_style_chooser_styles_the_view(window):
+    """Two styles chosen in the window give different frames (every frame is styled)."""
+    window.style.setCurrentText("No style")
+    plain = _frame(window)
+    window.style.setCurrentText("Canny")
+    assert window.scene.style.edges == "canny" and window.scene.style.name == "Canny"
+    canny = _frame(window)
+    window.style.setCurrentText("Saturation variation")
+    grey = _frame(window)
+    changed = lambda a, b: np.mean(np.abs(a - b).max(axis=-1) > 24)  # noqa: E731
+    assert changed(plain, canny) > 0.005 and changed(canny, grey) > 0.005
+    # lines are drawn darker than the surface they mark
+    assert canny.sum(axis=-1).mean() < plain.sum(axis=-1).mean()
+    window.scene.style.name = "Kuwahara"  # from the console: the chooser follows
+    assert window.style.currentText() == "Kuwahara"
+
+
+def test_choosing_a_preset_keeps_the_style(window):
+    window.style.setCurrentText("DoG")
+    window.preset.setCurrentText("ct-skin")
+    assert window.scene.style.name == "DoG" and window.scene.style.edges == "dog"

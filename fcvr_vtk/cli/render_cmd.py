@@ -13,6 +13,7 @@ from pathlib import Path
 from ..errors import FcvrError
 from ..initial_scene import initial_scene
 from ..scene import SHADING_MODELS, Focus, Sampling, Scene, SceneCamera
+from ..styles import apply_style, describe_style, style_names
 from .lighting_args import add_lighting_arguments, apply_lighting
 from .output import check_output, write_output
 from .report import add_report_arguments, input_record
@@ -77,8 +78,14 @@ def add_parser(sub) -> argparse.ArgumentParser:
         help="adaptive: write importance.png, rate.png and classification.png into DIR",
     )
     add_lighting_arguments(p)
+    p.add_argument(
+        "--style", metavar="NAME", help="an NPR style (see --list-styles), applied over the scene"
+    )
+    p.add_argument(
+        "--list-styles", action="store_true", help="print the styles, one per line, name first"
+    )
     p.add_argument("--scene", type=Path, metavar="FILE", help="a scene JSON file to start from")
-    p.add_argument("-o", "--output", type=Path, required=True, metavar="OUT.png")
+    p.add_argument("-o", "--output", type=Path, metavar="OUT.png")
     add_report_arguments(p, "parameters and timings")
     return p
 
@@ -91,6 +98,8 @@ def _scene(args: argparse.Namespace, volume, scene: Scene | None) -> Scene:
             scene.update_from(initial_scene(volume, args.preset), keep_camera=True)
     else:
         scene = initial_scene(volume, args.preset, args.sample)
+    if args.style is not None:
+        apply_style(scene, args.style)
     if args.iso is not None:
         lo, hi = volume.value_range
         if not lo <= args.iso <= hi:
@@ -125,30 +134,15 @@ def _scene(args: argparse.Namespace, volume, scene: Scene | None) -> Scene:
     return scene
 
 
-def _lines(volume, scene: Scene):
-    """The scene's line drawings for its camera, or None when none is asked for."""
-    kinds = [
-        k
-        for k, on in (("contours", scene.lines.contours), ("suggestive", scene.lines.suggestive))
-        if on
-    ]
-    if not kinds:
-        return None
-    from ..lines import extract_lines
-
-    return extract_lines(
-        volume,
-        scene.focus.iso,
-        scene.camera,
-        kinds=kinds,
-        mode="full",
-        min_angle_deg=scene.lines.min_angle_deg,
-        min_strength=scene.lines.min_strength,
-    )
-
-
 def _check_output(args: argparse.Namespace) -> tuple[int, int]:
-    """The image size, after checking it and the output names before anything is loaded."""
+    """The image size, after checking it, the style and the output names before anything is
+    loaded."""
+    if args.output is None:
+        raise FcvrError("fcvr render needs -o OUT.png (or --list-styles)")
+    if args.style is not None and args.style not in style_names():
+        raise FcvrError(
+            f"unknown style {args.style!r}; fcvr render --list-styles prints the styles"
+        )
     width, height = args.size
     if not (16 <= width <= 8192 and 16 <= height <= 8192):
         raise FcvrError(f"--size must be between 16 and 8192 pixels, got {width} {height}")
@@ -167,7 +161,12 @@ def _write(path: Path, write: Callable[[Path], None]) -> None:
 def run(args: argparse.Namespace) -> int:
     from ..offscreen import gl_capabilities
     from ..render import OffscreenRenderer
+    from ..render.scene_lines import scene_lines
 
+    if args.list_styles:
+        for name in style_names():
+            print(f"{name}\t{describe_style(name)}")
+        return 0
     width, height = _check_output(args)
     path = source_path(args)
     from_file = None if args.scene is None else Scene.from_file(args.scene)  # before the load
@@ -175,7 +174,7 @@ def run(args: argparse.Namespace) -> int:
     scene = _scene(args, volume, from_file)
     adaptive = None
     with OffscreenRenderer(volume, scene, (width, height)) as renderer:
-        renderer.set_lines(_lines(volume, scene))
+        renderer.set_lines(scene_lines(volume, scene))
         if scene.adaptive.enabled:
             from ..render.adaptive_check import adaptive_frame
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .jit import parallel_kernel, prange
+from .jit import kernel, parallel_kernel, prange
 
 __all__ = ["gaussian_weights", "gaussian"]
 
@@ -30,6 +30,16 @@ def gaussian_weights(sigma: float, truncate: float = 4.0) -> np.ndarray:
     return w / w.sum()
 
 
+@kernel
+def _tap(i, n, renormalise):
+    """The sample index for tap position ``i`` of ``n`` samples: clamped, or -1 (left out)."""
+    if 0 <= i < n:
+        return i
+    if renormalise:
+        return -1
+    return 0 if i < 0 else n - 1
+
+
 @parallel_kernel
 def _blur_rows(src, w, renormalise, out):
     h, n = src.shape
@@ -39,14 +49,11 @@ def _blur_rows(src, w, renormalise, out):
             acc = 0.0
             total = 0.0
             for k in range(-r, r + 1):
-                xx = x + k
-                if xx < 0 or xx >= n:
-                    if renormalise:
-                        continue
-                    xx = 0 if xx < 0 else n - 1
-                acc += w[k + r] * src[y, xx]
-                total += w[k + r]
-            out[y, x] = acc / total if renormalise else acc
+                xx = _tap(x + k, n, renormalise)
+                if xx >= 0:
+                    acc += w[k + r] * src[y, xx]
+                    total += w[k + r]
+            out[y, x] = acc / total
 
 
 @parallel_kernel
@@ -56,20 +63,16 @@ def _blur_columns(src, w, renormalise, out):
     for y in prange(h):
         total = 0.0
         for k in range(-r, r + 1):
-            yy = y + k
-            if 0 <= yy < h or not renormalise:
+            if _tap(y + k, h, renormalise) >= 0:
                 total += w[k + r]
         for x in range(n):
             out[y, x] = 0.0
         for k in range(-r, r + 1):
-            yy = y + k
-            if yy < 0 or yy >= h:
-                if renormalise:
-                    continue
-                yy = 0 if yy < 0 else h - 1
-            wk = w[k + r] / total
-            for x in range(n):
-                out[y, x] += wk * src[yy, x]
+            yy = _tap(y + k, h, renormalise)
+            if yy >= 0:
+                wk = w[k + r] / total
+                for x in range(n):
+                    out[y, x] += wk * src[yy, x]
 
 
 def gaussian(image: np.ndarray, sigma: float, border: str = "nearest") -> np.ndarray:

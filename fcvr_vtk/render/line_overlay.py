@@ -4,7 +4,8 @@ Design (measured in ``tests/test_render_lines.py``): the volume shader writes th
 depth with ``gl_FragDepth``, pushed behind the surface by ``lines.depth_tolerance`` voxels plus
 the depth the surface spans across ``lines.width`` pixels (a slope-scaled offset: large where
 the surface is seen edge-on), so lines lying on the surface pass. The lines are drawn by
-a second ``vtkRenderer`` on layer 1 of the same window, sharing the camera, that keeps the
+a second ``vtkRenderer`` on layer :data:`LINE_LAYER` of the same window (above the style
+layers of :mod:`~fcvr_vtk.render.style_pass`), sharing the camera, that keeps the
 window's colour and depth buffers: they are composited after the whole volume (the context never
 covers them) and depth-tested against the focus surface (hidden where it is in front of them).
 
@@ -19,7 +20,10 @@ from __future__ import annotations
 
 from ..scene import Lines
 
-__all__ = ["LineOverlay"]
+__all__ = ["LineOverlay", "LINE_LAYER"]
+
+#: the window layer the lines are drawn in (the last)
+LINE_LAYER = 3
 
 
 class LineOverlay:
@@ -29,7 +33,7 @@ class LineOverlay:
         from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper, vtkRenderer
 
         self.renderer = vtkRenderer()
-        self.renderer.SetLayer(1)
+        self.renderer.SetLayer(LINE_LAYER)
         self.renderer.SetPreserveColorBuffer(1)
         self.renderer.SetPreserveDepthBuffer(1)
         self.renderer.InteractiveOff()
@@ -44,8 +48,8 @@ class LineOverlay:
 
     def attach(self, window, main_renderer) -> None:
         """Draw over ``main_renderer`` (same viewport and camera) in ``window``."""
-        if window.GetNumberOfLayers() < 2:
-            window.SetNumberOfLayers(2)
+        if window.GetNumberOfLayers() <= LINE_LAYER:
+            window.SetNumberOfLayers(LINE_LAYER + 1)
         self.renderer.SetViewport(main_renderer.GetViewport())
         self.renderer.SetActiveCamera(main_renderer.GetActiveCamera())
         window.AddRenderer(self.renderer)

@@ -94,6 +94,9 @@ class FocusContextVolume:
         self._features: sa.ShaderFeatures | None = None
         self._context: dict | None = None
         self._layer_mode = sa.LAYER_FINAL
+        #: the focus-diffuse layer writes the exact hit depth (False: the depth of the final
+        #: image, pushed behind the surface for the line overlay; see :meth:`layer_mode`)
+        self.exact_layer_depth = True
         self._depth_bias_mm = 0.0
         self.fallback = False
         self._compile_failed = False
@@ -179,7 +182,7 @@ class FocusContextVolume:
                 f"the focus isovalue {iso:g} {where}: only the context is drawn"
             )
             iso = _UNREACHABLE
-        exact = self._layer_mode == sa.LAYER_FOCUS_DIFFUSE
+        exact = self._layer_mode == sa.LAYER_FOCUS_DIFFUSE and self.exact_layer_depth
         bias = 0.0 if exact else self._depth_bias_mm
         slope = 0.0 if exact else self.scene.lines.width
         values = sa.uniforms(focus, self.scene.context, iso, bias, slope, self._layer_mode)
@@ -244,8 +247,10 @@ class FocusContextVolume:
     @property
     def layer_mode(self) -> int:
         """What the next render writes: ``LAYER_FINAL`` (default), ``LAYER_FOCUS_DIFFUSE``
-        (the focus only, diffusely lit, exact depth) or ``LAYER_DEPTH_ONLY`` (no colour; the
-        focus depth for the line layer). A uniform: switching never rebuilds the shader."""
+        (the focus only, diffusely lit; exact depth while :attr:`exact_layer_depth`),
+        ``LAYER_DEPTH_ONLY`` (no colour; the focus depth for the line layer) or
+        ``LAYER_CONTEXT_FRONT`` (the context in front of the focus, the focus left out). A
+        uniform: switching never rebuilds the shader."""
         return self._layer_mode
 
     @layer_mode.setter

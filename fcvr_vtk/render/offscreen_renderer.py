@@ -33,6 +33,8 @@ from .layers import RenderResult, read_rgba, read_window_depth, split_light_frac
 from .line_overlay import LineOverlay
 from .mapper import FocusContextVolume, SceneHolder
 from .time_critical import TimeCriticalKeeper
+from .scene_lines import scene_lines
+from .style_pass import StylePass
 from .upload import texture_bytes
 from .view import apply_camera
 
@@ -74,6 +76,7 @@ class OffscreenRenderer(SceneHolder):
         self.renderer.AddVolume(self.focus_context.actor)
         self.overlay = LineOverlay()
         self.overlay.attach(self.window, self.renderer)
+        self.style_pass = StylePass(self.focus_context, self.window, self.renderer)
         self.first_frame_s: float | None = None
         self.view = apply_camera(self.renderer, volume, self.scene.camera)
         self.adaptive = AdaptiveSampling(self.focus_context, self.window, self.renderer)
@@ -93,6 +96,7 @@ class OffscreenRenderer(SceneHolder):
         if self.scene.time_critical.still and self.keeper is None:
             self.keeper = TimeCriticalKeeper(self.focus_context, self.window)
         self.overlay.apply_style(self.scene.lines)
+        self.style_pass.update()
         self.view = apply_camera(self.renderer, self.volume, self.scene.camera)
         t0 = time.perf_counter()
         self.window.Render()
@@ -148,6 +152,7 @@ class OffscreenRenderer(SceneHolder):
             t0 = time.perf_counter()
             had_lines = self.overlay.has_lines
             self.overlay.actor.SetVisibility(False)
+            self.style_pass.enabled = False
             fcv.layer_mode = sa.LAYER_FOCUS_DIFFUSE
             try:
                 with self.same_frame():
@@ -170,6 +175,7 @@ class OffscreenRenderer(SceneHolder):
                         lines = read_rgba(self.window)
             finally:
                 fcv.layer_mode = sa.LAYER_FINAL
+                self.style_pass.enabled = True
                 self.overlay.actor.SetVisibility(had_lines)
             layers_s = time.perf_counter() - t0
         stats = {
@@ -193,6 +199,7 @@ class OffscreenRenderer(SceneHolder):
         )
 
     def close(self) -> None:
+        self.style_pass.detach()
         if self.keeper is not None:
             self.keeper.close()
         self.adaptive.close()
@@ -216,8 +223,11 @@ def render_image(
 ) -> RenderResult:
     """Render ``volume`` with ``scene`` offscreen once (see :class:`OffscreenRenderer`).
 
+    The scene's style applies (``scene.style``); ``lines`` (a ``vtkPolyData``) are drawn over the
+    image, and without them the lines ``scene.lines`` switches on are extracted for the scene's
+    camera (:func:`~fcvr_vtk.render.scene_lines.scene_lines`).
     For several renders keep an :class:`OffscreenRenderer`: this function compiles every time.
     """
     with OffscreenRenderer(volume, scene, size) as renderer:
-        renderer.set_lines(lines)
+        renderer.set_lines(lines if lines is not None else scene_lines(volume, renderer.scene))
         return renderer.render(layers=layers)

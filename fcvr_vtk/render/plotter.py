@@ -1,7 +1,9 @@
 """The focus + context renderer in any ``pyvista.Plotter``: :func:`add_focus_context`.
 
 The handle observes its scene: ``handle.scene.focus.iso = 300`` updates a uniform and
-re-renders the plotter (which draws nothing before ``show()`` — pyvista's rule). The plotter's
+re-renders the plotter (which draws nothing before ``show()`` — pyvista's rule). The scene's
+image-space style (``scene.style``) is applied to every frame the plotter draws
+(:mod:`~fcvr_vtk.render.style_pass`); its object-space lines come from :meth:`set_lines`. The plotter's
 headlights become equivalent camera lights (see :mod:`fcvr_vtk.render.lights`), so rotating the
 view never rebuilds the shader.
 """
@@ -14,6 +16,7 @@ from .adaptive import AdaptiveSampling
 from .lights import still_headlights
 from .line_overlay import LineOverlay
 from .mapper import FocusContextVolume, SceneHolder
+from .style_pass import StylePass
 from .view import apply_camera
 
 __all__ = ["FocusContextHandle", "add_focus_context"]
@@ -42,6 +45,7 @@ class FocusContextHandle(SceneHolder):
         self.overlay = LineOverlay()
         self.overlay.apply_style(scene.lines)
         self.overlay.attach(plotter.render_window, renderer)
+        self.style_pass = StylePass(self.focus_context, plotter.render_window, renderer)
         self._apply_camera()
         #: the importance map of ``scene.adaptive`` (inactive while adaptive sampling is off)
         self.adaptive = AdaptiveSampling(self.focus_context, plotter.render_window, renderer)
@@ -84,6 +88,7 @@ class FocusContextHandle(SceneHolder):
             self._apply_camera()
         if path in ("", "lines") or path.startswith("lines."):
             self.overlay.apply_style(self.scene.lines)
+        self.style_pass.update()
         self.plotter.render()
 
     def _after_render(self, plotter) -> None:
@@ -100,6 +105,7 @@ class FocusContextHandle(SceneHolder):
         self.plotter.renderer.RemoveVolume(self.focus_context.actor)
         self.adaptive.close()
         self.overlay.detach()
+        self.style_pass.detach()
         self.focus_context.close()
         self.plotter.render()
 

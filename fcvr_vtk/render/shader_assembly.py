@@ -168,8 +168,9 @@ def install(shader_property, reps: list[Replacement]) -> None:
         )
 
 
-#: values of ``fc_layerMode``: what one render of the volume writes
-LAYER_FINAL, LAYER_FOCUS_DIFFUSE, LAYER_DEPTH_ONLY = 0, 1, 2
+#: values of ``fc_layerMode``: what one render of the volume writes (the final image; the focus
+#: alone, diffusely lit; the focus depth alone; the context in front of the focus)
+LAYER_FINAL, LAYER_FOCUS_DIFFUSE, LAYER_DEPTH_ONLY, LAYER_CONTEXT_FRONT = 0, 1, 2, 3
 
 UniformValue = int | float | tuple[float, float, float]
 

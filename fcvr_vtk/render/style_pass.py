@@ -1,0 +1,202 @@
+"""A scene's image-space style on every frame of a window (offscreen or a pyvista plotter).
+
+Design (one ``window.Render()`` per styled frame; the choice and its numbers are in
+``docs/render-notes.md``): the window gets three more renderers that share the main renderer's
+camera and viewport, in layers between the main renderer (layer 0) and the line overlay
+(layer :data:`~fcvr_vtk.render.line_overlay.LINE_LAYER`):
+
+1. layer 0, the main renderer, draws the final image as without a style; its ``EndEvent``
+   reads the colour and depth buffers (the volume writes a depth only where its ray met the
+   focus: where the focus is visible);
+2. layer 1, only for a style with edges: a renderer holding the *same* ``vtkVolume`` (one GPU
+   copy of the scan, one shader) redraws it as the focus-diffuse layer, and, for the order
+   lines-under-context, another as the context in front of the focus; each ``StartEvent``
+   sets the layer uniform and its ``EndEvent`` reads the buffer back and restores it;
+3. layer 2: the composer clears the colour (keeping the depth the line overlay tests against)
+   and copies the styled frame computed by :func:`fcvr_vtk.npr.chain.stylise` into it as one
+   2-D image, blending off (the pixels land exactly as computed).
+
+A style with no image-space work (none, or object-space lines and shading only) turns the extra
+renderers off: the frame costs what it cost before.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..npr.chain import stylise
+from ..scene import Style
+from . import shader_assembly as sa
+from .layers import read_rgba, read_window_depth
+from .mapper import FocusContextVolume
+
+__all__ = ["StylePass"]
+
+PASS_LAYER, COMPOSER_LAYER = 1, 2
+
+
+#: OpenGL's GL_BLEND capability: the composer copies its image into the framebuffer unblended
+_GL_BLEND = 0x0BE2
+
+
+def _pass_renderer(main, layer: int):
+    from vtkmodules.vtkRenderingCore import vtkRenderer
+
+    renderer = vtkRenderer()
+    renderer.SetLayer(layer)
+    renderer.SetPreserveColorBuffer(0)
+    renderer.SetPreserveDepthBuffer(0)
+    renderer.SetBackground(0.0, 0.0, 0.0)
+    renderer.SetBackgroundAlpha(0.0)
+    renderer.AutomaticLightCreationOff()
+    renderer.InteractiveOff()
+    renderer.SetActiveCamera(main.GetActiveCamera())
+    renderer.SetViewport(main.GetViewport())
+    renderer.DrawOff()
+    return renderer
+
+
+class StylePass:
+    """Applies ``focus_context.scene.style`` to every render of ``window`` (see the module doc).
+
+    Attributes
+    ----------
+    filter_s : float
+        Seconds of CPU time of the last styled frame outside VTK (read-backs, filters,
+        compositing), for the benchmarks.
+    """
+
+    def __init__(self, focus_context: FocusContextVolume, window, main_renderer) -> None:
+        from vtkmodules.vtkCommonCore import vtkCommand
+        from vtkmodules.vtkCommonDataModel import vtkImageData
+        from vtkmodules.vtkRenderingCore import vtkActor2D, vtkImageMapper
+
+        self.focus_context = focus_context
+        self.window = window
+        self.main = main_renderer
+        self.diffuse_renderer = _pass_renderer(main_renderer, PASS_LAYER)
+        self.front_renderer = _pass_renderer(main_renderer, PASS_LAYER)
+        self.composer = _pass_renderer(main_renderer, COMPOSER_LAYER)
+        self.composer.SetPreserveDepthBuffer(1)
+        for r in (self.diffuse_renderer, self.front_renderer):
+            r.AddVolume(focus_context.actor)
+        self._image = vtkImageData()
+        mapper = vtkImageMapper()
+        mapper.SetInputData(self._image)
+        mapper.SetColorWindow(255.0)
+        mapper.SetColorLevel(127.5)
+        self._actor = vtkActor2D()
+        self._actor.SetMapper(mapper)
+        self.composer.AddViewProp(self._actor)
+        if window.GetNumberOfLayers() <= COMPOSER_LAYER:
+            window.SetNumberOfLayers(COMPOSER_LAYER + 1)
+        for r in (self.diffuse_renderer, self.front_renderer, self.composer):
+            window.AddRenderer(r)
+        end = vtkCommand.EndEvent
+        self._tags = [
+            (main_renderer, main_renderer.AddObserver(end, self._read_final)),
+            (self.diffuse_renderer, self.diffuse_renderer.AddObserver(
+                vtkCommand.StartEvent, lambda *_: self._set_layer(sa.LAYER_FOCUS_DIFFUSE))),
+            (self.diffuse_renderer, self.diffuse_renderer.AddObserver(end, self._read_diffuse)),
+            (self.front_renderer, self.front_renderer.AddObserver(
+                vtkCommand.StartEvent, lambda *_: self._set_layer(sa.LAYER_CONTEXT_FRONT))),
+            (self.front_renderer, self.front_renderer.AddObserver(end, self._read_front)),
+            (self.composer, self.composer.AddObserver(vtkCommand.StartEvent, self._compose)),
+            (self.composer, self.composer.AddObserver(end, self._blend_on)),
+        ]  # fmt: skip
+        self._layers: dict[str, np.ndarray] = {}
+        self.enabled = True
+        self.filter_s = 0.0
+        self._style: Style | None = None
+        self.update()
+
+    # -- which renderers draw ---------------------------------------------------------------
+    def update(self) -> None:
+        """Switch the extra renderers on or off for the scene's style (call after changes)."""
+        style = self.focus_context.scene.style
+        on = self.enabled and style.active and self.focus_context.focus_active
+        edges = on and style.edges != "none"
+        self.diffuse_renderer.SetDraw(int(edges))
+        self.front_renderer.SetDraw(int(edges and style.order == "lines-under-context"))
+        self.composer.SetDraw(int(on))
+        self._style = style if on else None
+        for r in (self.diffuse_renderer, self.front_renderer, self.composer):
+            r.SetViewport(self.main.GetViewport())
+        # the image mapper drops fully transparent pixels: where it does, the composer's clear
+        # must leave what the main renderer's clear left
+        self.composer.SetBackground(self.main.GetBackground())
+        self.composer.SetBackgroundAlpha(self.main.GetBackgroundAlpha())
+
+    @property
+    def active(self) -> bool:
+        """The next frame is styled."""
+        return self._style is not None
+
+    # -- the per-frame callbacks ------------------------------------------------------------
+    def _set_layer(self, mode: int) -> None:
+        fcv = self.focus_context
+        fcv.exact_layer_depth = False
+        fcv.layer_mode = mode
+
+    def _read(self, name: str, depth: bool) -> None:
+        t0 = time.perf_counter()
+        self._layers[name] = read_rgba(self.window)
+        if depth:  # the volume writes a depth only where its ray met the focus
+            self._layers[f"{name}_mask"] = read_window_depth(self.window) < 1.0
+        self.filter_s += time.perf_counter() - t0
+
+    def _read_final(self, *_args) -> None:
+        if self._style is not None:
+            self.filter_s = 0.0
+            self._read("final", depth=True)
+
+    def _restore(self) -> None:
+        fcv = self.focus_context
+        fcv.layer_mode = sa.LAYER_FINAL
+        fcv.exact_layer_depth = True
+
+    def _read_diffuse(self, *_args) -> None:
+        self._restore()
+        self._read("diffuse", depth=True)
+
+    def _read_front(self, *_args) -> None:
+        self._restore()
+        self._read("front", depth=False)
+
+    def _compose(self, *_args) -> None:
+        from vtkmodules.util import numpy_support
+
+        if self._style is None or "final" not in self._layers:
+            return
+        t0 = time.perf_counter()
+        styled = stylise(
+            self._style,
+            self._layers["final"],
+            self._layers["final_mask"],
+            self._layers.get("diffuse"),
+            self._layers.get("diffuse_mask"),
+            self._layers.get("front"),
+        )
+        h, w = styled.shape[:2]
+        pixels = np.ascontiguousarray(styled[::-1]).reshape(-1, 4)
+        self._image.SetDimensions(w, h, 1)
+        self._image.GetPointData().SetScalars(numpy_support.numpy_to_vtk(pixels, deep=True))
+        self._layers.clear()
+        # the frame buffer gets the styled pixels exactly (its background need not be
+        # premultiplied: pyvista's is opaque colour, or colour with alpha 0)
+        self.window.GetState().vtkglDisable(_GL_BLEND)
+        self.filter_s += time.perf_counter() - t0
+
+    def _blend_on(self, *_args) -> None:
+        if self._style is not None:
+            self.window.GetState().vtkglEnable(_GL_BLEND)
+
+    def detach(self) -> None:
+        for obj, tag in self._tags:
+            obj.RemoveObserver(tag)
+        for r in (self.diffuse_renderer, self.front_renderer):
+            r.RemoveVolume(self.focus_context.actor)
+        for r in (self.diffuse_renderer, self.front_renderer, self.composer):
+            self.window.RemoveRenderer(r)
