@@ -664,6 +664,24 @@ class Style(_Section):
         Compositing order: focus → context → lines (the thesis's choice, Fig 3.13: the lines
         are never hidden), or focus → lines → context (the context in front covers them;
         costs one more volume pass).
+    ridges : bool
+        Object-space ridge and valley lines on the focus (§3.2.3.2), from the principal
+        curvatures κ1 ≥ κ2 of the geometry tensor (Eq 3.5–3.8). A feature switch (shader
+        rebuild); the curvature costs 6 gradients per hit pixel.
+    ridge_threshold, valley_threshold : float
+        1/mm: a ridge where κ1 > ``ridge_threshold``, a valley where κ2 < −``valley_threshold``
+        (a sphere of radius r has κ = 1/r).
+    ridge_color, valley_color : (r, g, b)
+        Their colours.
+    volumetric_contours : bool
+        The context style of Csébfalvi et al. (Eq 3.10–3.12): each context sample's opacity
+        becomes ramp(|∇f|; a, b) × (1 − |N·V|)^c, its colour stays the transfer function's. A
+        feature switch; a gradient per sample (several times a plain frame).
+    contour_a, contour_b : float
+        Gradient magnitudes (data units per mm): below a a sample is no boundary (opacity 0),
+        above b fully one; linear between.
+    contour_c : float
+        The silhouette exponent c: larger draws thinner contours.
     """
 
     _section: ClassVar[str] = "style"
@@ -681,6 +699,15 @@ class Style(_Section):
     kuwahara_radius: int = dataclasses.field(default=0, metadata=_check(_integer(0, 16)))
     saturation: float = dataclasses.field(default=1.0, metadata=_check(_number(0.0, 1.0)))
     order: str = dataclasses.field(default="lines-last", metadata=_check(_choice(*LINE_ORDERS)))
+    ridges: bool = dataclasses.field(default=False, metadata=_check(_flag))
+    ridge_threshold: float = dataclasses.field(default=0.3, metadata=_check(_number(0.0)))
+    valley_threshold: float = dataclasses.field(default=0.2, metadata=_check(_number(0.0)))
+    ridge_color: Color = dataclasses.field(default=(0.05, 0.05, 0.05), metadata=_check(_color))
+    valley_color: Color = dataclasses.field(default=(0.15, 0.25, 0.6), metadata=_check(_color))
+    volumetric_contours: bool = dataclasses.field(default=False, metadata=_check(_flag))
+    contour_a: float = dataclasses.field(default=10.0, metadata=_check(_number(0.0)))
+    contour_b: float = dataclasses.field(default=100.0, metadata=_check(_number(0.0)))
+    contour_c: float = dataclasses.field(default=2.0, metadata=_check(_number(0.0, 64.0)))
 
     @property
     def active(self) -> bool:

@@ -26,6 +26,7 @@
     vec3 fc_diffuseRGB;
     vec3 fc_rgb = fc_shadeHit(fc_p, fc_cap ? fc_entryGradient(fc_p) : fc_eyeGradient(fc_p),
                               fc_diffuseRGB);
+    fc_styleHit(fc_p, fc_rgb, fc_diffuseRGB);
     // The depth written lies behind the hit by fc_depthBias mm plus, like a slope-scaled polygon
     // offset, the depth the surface spans over fc_depthSlope pixels (large where the surface is
     // seen edge-on), so lines drawn on the surface pass the depth test; 0 and 0 give the exact depth.
@@ -36,10 +37,13 @@
     {
       // 1: the focus-only, diffusely lit layer, its alpha (1 + 254 x light fraction) / 255;
       // 2: depth only (for the line layer);
-      // 3: the context in front of the focus (the ray ends at the hit, the focus not added).
+      // 3: the context in front of the focus (the ray ends at the hit, the focus not added);
+      // 4: the principal curvatures (written into fc_diffuseRGB by fc_styleHit).
       if (fc_layerMode != 3)
       {
-        g_fragColor = fc_layerMode == 1 ? vec4(fc_diffuseRGB, (1.0 + 254.0 * fc_lit) / 255.0) : vec4(0.0);
+        g_fragColor = fc_layerMode == 1 || fc_layerMode == 4
+          ? vec4(fc_diffuseRGB, fc_layerMode == 1 ? (1.0 + 254.0 * fc_lit) / 255.0 : 1.0)
+          : vec4(0.0);
       }
       break;
     }

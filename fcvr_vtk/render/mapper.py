@@ -8,7 +8,8 @@ It observes the scene and applies each change the cheapest way:
   context opacity scale and desaturation: uniforms only;
 - the light, shadow and ambient-occlusion parameters: uniforms only;
 - focus on/off, shading model, gradient estimator, refinement method, shadows and ambient
-  occlusion on/off: new replacements (a shader rebuild);
+  occlusion on/off, ridge/valley lines and volumetric contours on/off: new replacements (a
+  shader rebuild);
 - context transfer-function points: new transfer functions (VTK rebuilds the shader);
 - sampling step / jitter: mapper settings (VTK rebuilds the shader);
 - time-critical and adaptive sampling: the per-ray step code is in the shader while a
@@ -97,6 +98,10 @@ class FocusContextVolume:
         #: the focus-diffuse layer writes the exact hit depth (False: the depth of the final
         #: image, pushed behind the surface for the line overlay; see :meth:`layer_mode`)
         self.exact_layer_depth = True
+        #: compile the principal-curvature layer (``LAYER_CURVATURE``) in; a feature switch
+        self.curvature_layer = False
+        #: the curvature layer writes ``0.5 + 0.5 κ · curvature_scale`` (κ in 1/mm)
+        self.curvature_scale = 1.0
         self._depth_bias_mm = 0.0
         self.fallback = False
         self._compile_failed = False
@@ -147,6 +152,9 @@ class FocusContextVolume:
             adaptive=scene.adaptive.enabled and not self.fallback,
             shadows=scene.lighting.shadows and scene.focus.enabled and not self.fallback,
             ao=scene.lighting.ao and not self.fallback,
+            ridges=scene.style.ridges,
+            curvature_layer=self.curvature_layer,
+            volumetric_contours=scene.style.volumetric_contours and not self.fallback,
         )
         if features != self._features:
             sa.install(self.actor.GetShaderProperty(), sa.replacements(features))
@@ -185,7 +193,16 @@ class FocusContextVolume:
         exact = self._layer_mode == sa.LAYER_FOCUS_DIFFUSE and self.exact_layer_depth
         bias = 0.0 if exact else self._depth_bias_mm
         slope = 0.0 if exact else self.scene.lines.width
-        values = sa.uniforms(focus, self.scene.context, iso, bias, slope, self._layer_mode)
+        values = sa.uniforms(
+            focus,
+            self.scene.context,
+            self.scene.style,
+            iso,
+            bias,
+            slope,
+            self._layer_mode,
+            self.curvature_scale,
+        )
         values.update(sa.lighting_uniforms(self.scene.lighting, self._min_spacing, self._renders))
         assert self._features is not None
         values.update(
@@ -248,8 +265,9 @@ class FocusContextVolume:
     def layer_mode(self) -> int:
         """What the next render writes: ``LAYER_FINAL`` (default), ``LAYER_FOCUS_DIFFUSE``
         (the focus only, diffusely lit; exact depth while :attr:`exact_layer_depth`),
-        ``LAYER_DEPTH_ONLY`` (no colour; the focus depth for the line layer) or
-        ``LAYER_CONTEXT_FRONT`` (the context in front of the focus, the focus left out). A
+        ``LAYER_DEPTH_ONLY`` (no colour; the focus depth for the line layer),
+        ``LAYER_CONTEXT_FRONT`` (the context in front of the focus, the focus left out) or
+        ``LAYER_CURVATURE`` (κ1, κ2 in red and green; needs :attr:`curvature_layer`). A
         uniform: switching never rebuilds the shader."""
         return self._layer_mode
 

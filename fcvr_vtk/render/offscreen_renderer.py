@@ -198,6 +198,35 @@ class OffscreenRenderer(SceneHolder):
             view=self.view,
         )
 
+    def principal_curvatures(self, max_curvature: float = 1.0) -> np.ndarray:
+        """κ1 ≥ κ2 (1/mm) of the focus surface at each pixel, as the ridge/valley style computes
+        them: float32 (H, W, 2), NaN where the focus is not hit.
+
+        Read back through 8 bits: values are clamped to ±``max_curvature`` and resolved to
+        ``max_curvature / 127.5``. The first call compiles the curvature layer into the shader.
+        """
+        if not max_curvature > 0:
+            raise ValueError(f"max_curvature must be > 0, got {max_curvature}")
+        fcv = self.focus_context
+        if not fcv.curvature_layer:
+            fcv.curvature_layer = True
+            fcv.sync()
+        fcv.curvature_scale = 1.0 / max_curvature
+        had_lines = self.overlay.has_lines
+        self.overlay.actor.SetVisibility(False)
+        self.style_pass.enabled = False
+        fcv.layer_mode = sa.LAYER_CURVATURE
+        try:
+            self._draw()
+            rgba = read_rgba(self.window)
+        finally:
+            fcv.layer_mode = sa.LAYER_FINAL
+            self.style_pass.enabled = True
+            self.overlay.actor.SetVisibility(had_lines)
+        k = (rgba[..., :2].astype(np.float32) / 255.0 - 0.5) * 2.0 * max_curvature
+        k[(rgba[..., 3] == 0) | (not fcv.focus_active)] = np.nan
+        return k
+
     def close(self) -> None:
         self.style_pass.detach()
         if self.keeper is not None:

@@ -49,6 +49,10 @@ class ShaderFeatures:
     its hit refined by ``refinement`` (``refine_<method>_dec.glsl``); ``shadows`` its shadow ray
     (``shadow_ray_dec.glsl``, else ``shadow_none_dec.glsl``). ``ao`` adds the context's
     ambient occlusion (``context_ao_dec.glsl``).
+    ``ridges`` draws ridge and valley lines on the focus from its principal curvatures,
+    ``curvature_layer`` adds the curvature read-back layer; ``volumetric_contours`` replaces each
+    context sample's opacity by Csébfalvi's contour opacity (a gradient per sample: several
+    times a plain frame).
     """
 
     context: bool = True
@@ -60,6 +64,9 @@ class ShaderFeatures:
     adaptive: bool = False
     shadows: bool = False
     ao: bool = False
+    ridges: bool = False
+    curvature_layer: bool = False
+    volumetric_contours: bool = False
 
 
 @dataclasses.dataclass(frozen=True)
@@ -112,9 +119,17 @@ def replacements(features: ShaderFeatures) -> list[Replacement]:
     if features.step_control:
         declarations.append("step_dec.glsl")
         opacity = dataclasses.replace(opacity, code=read_snippet("context_opacity_step.glsl").strip())
-    reps = [opacity, _post("context_color")]
+    if features.focus or features.volumetric_contours:
+        declarations += ["focus_dec.glsl", f"gradient_{features.gradient}_dec.glsl"]
     # snippets sharing a tag go into one replacement (VTK keeps one per tag), in this order
     init, impl, exit_ = [], [], []
+    if features.volumetric_contours:
+        # the sample's opacity (scaled, step-corrected as without contours) is the contour's
+        declarations.append("volumetric_contours_dec.glsl")
+        init.append("contours_init.glsl")
+        code = opacity.code.replace("computeOpacity(scalar)", "fc_contourOpacity(g_dataPos)")
+        opacity = dataclasses.replace(opacity, code=code)
+    reps = [opacity, _post("context_color")]
     if features.step_control:
         init.append("step_init.glsl")
     if features.adaptive:
@@ -126,14 +141,16 @@ def replacements(features: ShaderFeatures) -> list[Replacement]:
         declarations.append("context_ao_dec.glsl")
         reps.append(_post("context_ao"))
     if features.focus:
+        if features.ridges or features.curvature_layer:
+            declarations.append("curvature_dec.glsl")
+        hit = "ridges" if features.ridges else "curvature" if features.curvature_layer else "none"
         declarations += [
-            "focus_dec.glsl",
             f"refine_{features.refinement}_dec.glsl",
-            f"gradient_{features.gradient}_dec.glsl",
             "light_dec.glsl",
             "shadow_ray_dec.glsl" if features.shadows else "shadow_none_dec.glsl",
             f"shade_{features.shading}_dec.glsl",
             "focus_hit_dec.glsl",
+            f"style_hit_{hit}_dec.glsl",
         ]
         init.append("focus_init.glsl")
         impl.append("focus_impl.glsl")
@@ -168,22 +185,30 @@ def install(shader_property, reps: list[Replacement]) -> None:
         )
 
 
-#: values of ``fc_layerMode``: what one render of the volume writes (the final image; the focus
-#: alone, diffusely lit; the focus depth alone; the context in front of the focus)
-LAYER_FINAL, LAYER_FOCUS_DIFFUSE, LAYER_DEPTH_ONLY, LAYER_CONTEXT_FRONT = 0, 1, 2, 3
+#: values of ``fc_layerMode``: what one render of the volume writes (the final image; the
+#: focus alone, diffusely lit; the focus depth alone; the context in front of the focus; the
+#: principal curvatures of the focus)
+LAYER_FINAL, LAYER_FOCUS_DIFFUSE, LAYER_DEPTH_ONLY, LAYER_CONTEXT_FRONT, LAYER_CURVATURE = range(5)
 
 UniformValue = int | float | tuple[float, float, float]
 
 
 def uniforms(
-    focus, context, iso: float, depth_bias_mm: float, depth_slope_px: float, layer_mode: int
+    focus,
+    context,
+    style,
+    iso: float,
+    depth_bias_mm: float,
+    depth_slope_px: float,
+    layer_mode: int,
+    curvature_scale: float = 1.0,
 ) -> dict[str, UniformValue]:
-    """The snippets' uniforms for the scene's ``focus`` and ``context`` sections.
+    """The snippets' uniforms for the scene's ``focus``, ``context`` and ``style`` sections.
 
     ``iso`` is the isovalue to use in data units (the caller moves it out of reach when the
     focus isovalue lies outside the data); ``depth_bias_mm`` and ``depth_slope_px`` push the
     depth written for the focus behind the surface (see ``focus_exit.glsl``); ``layer_mode`` is
-    one of ``LAYER_*``.
+    one of ``LAYER_*``; the curvature layer writes ``κ · curvature_scale`` (κ in 1/mm).
     """
     return {
         "fc_iso": float(iso),
@@ -205,6 +230,14 @@ def uniforms(
         "fc_layerMode": int(layer_mode),
         "fc_contextOpacityScale": float(context.opacity_scale),
         "fc_desaturation": float(context.desaturation),
+        "fc_ridgeThreshold": float(style.ridge_threshold),
+        "fc_valleyThreshold": float(style.valley_threshold),
+        "fc_ridgeColor": tuple(style.ridge_color),
+        "fc_valleyColor": tuple(style.valley_color),
+        "fc_curvatureScale": float(curvature_scale),
+        "fc_contourA": float(style.contour_a),
+        "fc_contourB": float(style.contour_b),
+        "fc_contourC": float(style.contour_c),
     }
 
 
