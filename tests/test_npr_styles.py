@@ -85,7 +85,8 @@ def test_every_style_renders_the_ct_head(shared_data):
             renderer.set_lines(lines_cache[kinds])
             images[name] = renderer.render(layers=False).image((1.0, 1.0, 1.0))
         builds = renderer.focus_context.shader_builds
-    assert builds <= 3  # phong, tone, cel: styles switch no other shader code
+    # phong, tone, cel, ridges, volumetric contours: image-space styles switch no shader code
+    assert builds <= 5
     plain = images["No style"]
     drawn = np.any(plain < 240, axis=-1).mean()
     assert 0.1 < drawn < 0.9, "the unstyled head is not in view"

@@ -81,9 +81,9 @@ def gaussian(image: np.ndarray, sigma: float, border: str = "nearest") -> np.nda
         raise ValueError(f"border must be one of {', '.join(BORDERS)}, got {border!r}")
     src = np.ascontiguousarray(image, dtype=np.float32)
     w = gaussian_weights(sigma)
-    tmp = np.empty(src.shape, np.float64)
-    out = np.empty(src.shape, np.float64)
+    tmp = np.empty(src.shape, np.float32)
+    out = np.empty(src.shape, np.float32)
     renormalise = border == "renormalised"
     _blur_rows(src, w, renormalise, tmp)
     _blur_columns(tmp, w, renormalise, out)
-    return out.astype(np.float32)
+    return out
