@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import threading
+
 from PySide6 import QtCore, QtWidgets
 from pyvistaqt import QtInteractor
 
 import fcvr_vtk
 from fcvr_vtk import presets
 from fcvr_vtk.initial_scene import in_hounsfield_units, initial_scene
+from fcvr_vtk.npr.jit import warm_up as npr_warm_up
 from fcvr_vtk.scene import Adaptive, Lighting, Lines, Scene, Style, TimeCritical
 from fcvr_vtk.styles import apply_style, describe_style, style_names
 
@@ -47,6 +50,8 @@ class MainWindow(QtWidgets.QMainWindow):
         # the line follower observes the scene before the renderer does, so that its lines are
         # in place when the renderer draws the frame for a change (one frame per slider step)
         self.lines = LineFollower(self.view, volume, scene, parent=self)
+        # the image filters' machine code, loaded (or compiled) before a style first needs it
+        threading.Thread(target=npr_warm_up, name="npr-warm-up", daemon=True).start()
         self.handle = fcvr_vtk.add_focus_context(self.view, volume, scene)
         self.view.reset_camera()
         self.speed = InteractionSpeed(self.view, self.handle, parent=self)

@@ -17,6 +17,7 @@ SUITES: dict[str, str] = {
     "speed": "speed_suite",
     "lighting": "lighting_suite",
     "speed-correction": "speed_correction_suite",
+    "npr": "npr_suite",
 }
 
 __all__ = ["SUITES", "Plot", "Series", "SuiteResult", "Table"]
