@@ -165,3 +165,27 @@ def test_render_image_and_a_plotter_honour_the_style():
     assert builds == 1
     handle.remove()
     plotter.close()
+
+
+def test_cli_lists_and_renders_styles(tmp_path, capsys):
+    import matplotlib.image
+
+    from fcvr_vtk.cli import main
+
+    assert main(["render", "--list-styles"]) == 0
+    listed = capsys.readouterr().out.splitlines()
+    assert [line.split("\t")[0] for line in listed] == style_names()
+    assert all(line.split("\t")[1] for line in listed)
+
+    assert main(["render", "--sample", "ct-abdomen", "--style", "Nope", "-o", "x.png"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown style 'Nope'" in err and "--list-styles" in err and "Traceback" not in err
+
+    images = {}
+    for style in ("No style", "Canny", "Saturation variation"):
+        out = tmp_path / f"{len(images)}.png"
+        args = ["render", "--sample", "ct-abdomen", "--size", "96", "96", "--step", "1"]
+        assert main([*args, "--style", style, "-o", str(out)]) == 0
+        images[style] = np.rint(matplotlib.image.imread(out)[..., :3] * 255).astype(np.uint8)
+    assert _differing(images["Canny"], images["No style"]) > 0.005
+    assert _differing(images["Saturation variation"], images["No style"], 6) > 0.005
