@@ -189,3 +189,27 @@ def test_cli_lists_and_renders_styles(tmp_path, capsys):
         images[style] = np.rint(matplotlib.image.imread(out)[..., :3] * 255).astype(np.uint8)
     assert _differing(images["Canny"], images["No style"]) > 0.005
     assert _differing(images["Saturation variation"], images["No style"], 6) > 0.005
+
+
+@pytest.mark.render
+def test_object_lines_stay_over_image_space_styles():
+    """The line overlay draws after the styled frame, depth-tested against the focus as without
+    a style (the styled frame must not cover the depth it is tested against)."""
+    from fcvr_vtk.lines import extract_lines
+    from fcvr_vtk.render import OffscreenRenderer
+
+    volume = sphere_distance(48, 16.0)
+    scene = _shell_scene()
+    scene.context.opacity_scale = 0.05
+    scene.lines.color = (0.0, 0.0, 1.0)
+    scene.lines.width = 3.0
+    lines = extract_lines(volume, 0.0, scene.camera, kinds=("contours",))
+    blue = {}
+    with OffscreenRenderer(volume, scene, (96, 96)) as renderer:
+        renderer.set_lines(lines)
+        for edges in ("none", "sobel", "canny"):
+            renderer.scene.style.edges = edges
+            rgba = renderer.render(layers=False).rgba
+            blue[edges] = int(((rgba[..., 2] > 200) & (rgba[..., 0] < 60)).sum())
+    assert blue["none"] > 30
+    assert blue["sobel"] > 0.5 * blue["none"] and blue["canny"] > 0.5 * blue["none"]

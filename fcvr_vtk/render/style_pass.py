@@ -12,9 +12,10 @@ camera and viewport, in layers between the main renderer (layer 0) and the line 
    copy of the scan, one shader) redraws it as the focus-diffuse layer, and, for the order
    lines-under-context, another as the context in front of the focus; each ``StartEvent``
    sets the layer uniform and its ``EndEvent`` reads the buffer back and restores it;
-3. layer 2: the composer clears the colour (keeping the depth the line overlay tests against)
-   and copies the styled frame computed by :func:`fcvr_vtk.npr.chain.stylise` into it as one
-   2-D image, blending off (the pixels land exactly as computed).
+3. layer 2: an empty renderer that keeps the buffers; at its ``EndEvent`` the styled frame
+   computed by :func:`fcvr_vtk.npr.chain.stylise` is written into the colour buffer unblended
+   (``SetRGBACharPixelData``: the pixels land exactly as computed, and the depth stays the
+   focus's, which the line overlay is tested against; a 2-D image actor wrote depth 0).
 
 A style with no image-space work (none, or object-space lines and shading only) turns the extra
 renderers off: the frame costs what it cost before.
@@ -35,10 +36,6 @@ from .mapper import FocusContextVolume
 __all__ = ["StylePass"]
 
 PASS_LAYER, COMPOSER_LAYER = 1, 2
-
-
-#: OpenGL's GL_BLEND capability: the composer copies its image into the framebuffer unblended
-_GL_BLEND = 0x0BE2
 
 
 def _pass_renderer(main, layer: int):
@@ -70,8 +67,6 @@ class StylePass:
 
     def __init__(self, focus_context: FocusContextVolume, window, main_renderer) -> None:
         from vtkmodules.vtkCommonCore import vtkCommand
-        from vtkmodules.vtkCommonDataModel import vtkImageData
-        from vtkmodules.vtkRenderingCore import vtkActor2D, vtkImageMapper
 
         self.focus_context = focus_context
         self.window = window
@@ -79,17 +74,10 @@ class StylePass:
         self.diffuse_renderer = _pass_renderer(main_renderer, PASS_LAYER)
         self.front_renderer = _pass_renderer(main_renderer, PASS_LAYER)
         self.composer = _pass_renderer(main_renderer, COMPOSER_LAYER)
+        self.composer.SetPreserveColorBuffer(1)
         self.composer.SetPreserveDepthBuffer(1)
         for r in (self.diffuse_renderer, self.front_renderer):
             r.AddVolume(focus_context.actor)
-        self._image = vtkImageData()
-        mapper = vtkImageMapper()
-        mapper.SetInputData(self._image)
-        mapper.SetColorWindow(255.0)
-        mapper.SetColorLevel(127.5)
-        self._actor = vtkActor2D()
-        self._actor.SetMapper(mapper)
-        self.composer.AddViewProp(self._actor)
         if window.GetNumberOfLayers() <= COMPOSER_LAYER:
             window.SetNumberOfLayers(COMPOSER_LAYER + 1)
         for r in (self.diffuse_renderer, self.front_renderer, self.composer):
@@ -103,8 +91,7 @@ class StylePass:
             (self.front_renderer, self.front_renderer.AddObserver(
                 vtkCommand.StartEvent, lambda *_: self._set_layer(sa.LAYER_CONTEXT_FRONT))),
             (self.front_renderer, self.front_renderer.AddObserver(end, self._read_front)),
-            (self.composer, self.composer.AddObserver(vtkCommand.StartEvent, self._compose)),
-            (self.composer, self.composer.AddObserver(end, self._blend_on)),
+            (self.composer, self.composer.AddObserver(end, self._compose)),
         ]  # fmt: skip
         self._layers: dict[str, np.ndarray] = {}
         self.enabled = True
@@ -124,10 +111,6 @@ class StylePass:
         self._style = style if on else None
         for r in (self.diffuse_renderer, self.front_renderer, self.composer):
             r.SetViewport(self.main.GetViewport())
-        # the image mapper drops fully transparent pixels: where it does, the composer's clear
-        # must leave what the main renderer's clear left
-        self.composer.SetBackground(self.main.GetBackground())
-        self.composer.SetBackgroundAlpha(self.main.GetBackgroundAlpha())
 
     @property
     def active(self) -> bool:
@@ -179,19 +162,11 @@ class StylePass:
             self._layers.get("diffuse_mask"),
             self._layers.get("front"),
         )
-        h, w = styled.shape[:2]
-        pixels = np.ascontiguousarray(styled[::-1]).reshape(-1, 4)
-        self._image.SetDimensions(w, h, 1)
-        self._image.GetPointData().SetScalars(numpy_support.numpy_to_vtk(pixels, deep=True))
         self._layers.clear()
-        # the frame buffer gets the styled pixels exactly (its background need not be
-        # premultiplied: pyvista's is opaque colour, or colour with alpha 0)
-        self.window.GetState().vtkglDisable(_GL_BLEND)
+        h, w = styled.shape[:2]
+        pixels = numpy_support.numpy_to_vtk(np.ascontiguousarray(styled[::-1]).reshape(-1, 4))
+        self.window.SetRGBACharPixelData(0, 0, w - 1, h - 1, pixels, 0, 0)
         self.filter_s += time.perf_counter() - t0
-
-    def _blend_on(self, *_args) -> None:
-        if self._style is not None:
-            self.window.GetState().vtkglEnable(_GL_BLEND)
 
     def detach(self) -> None:
         for obj, tag in self._tags:
