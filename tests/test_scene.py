@@ -114,7 +114,7 @@ def test_version_1_scenes_load_with_their_light_moved_to_the_lighting_section() 
     scene = Scene.from_json(json.dumps(old))
     assert scene.lighting.direction == (0.2, 0.5, 1.0)
     assert not scene.lighting.shadows and not scene.lighting.ao
-    assert scene.to_dict()["version"] == SCENE_VERSION == 2
+    assert scene.to_dict()["version"] == SCENE_VERSION
     old["focus"]["light_direction"] = [0.0, 0.0, 0.0]
     with pytest.raises(SceneError, match=r"lighting.direction must be a non-zero direction"):
         Scene.from_dict(old)
