@@ -24,7 +24,7 @@ import threading
 from PySide6 import QtCore
 
 from fcvr_vtk.lines import LineExtractor
-from fcvr_vtk.lines.jit import warm_up
+from fcvr_vtk.lines.warmup import warm_up
 
 INTERACTIVE_INTERVAL_MS = 60
 #: scene paths whose change can change the lines (colour and width only restyle them)

@@ -10,7 +10,7 @@ from pyvistaqt import QtInteractor
 import fcvr_vtk
 from fcvr_vtk import presets
 from fcvr_vtk.initial_scene import in_hounsfield_units, initial_scene
-from fcvr_vtk.npr.jit import warm_up as npr_warm_up
+from fcvr_vtk.npr.warmup import warm_up as npr_warm_up
 from fcvr_vtk.scene import Adaptive, Lighting, Lines, Scene, Style, TimeCritical
 from fcvr_vtk.styles import apply_style, describe_style, style_names
 

@@ -19,7 +19,7 @@ def line_kernels_compiled() -> None:
     """Compile the line extractor's numba kernels once, before the first test (on a fresh clone
     that takes a minute or more; later runs load them from the on-disk cache), so that no
     test's timeout measures the compiler. BENCHMARKS.md reports the compile time."""
-    from fcvr_vtk.lines.jit import warm_up
+    from fcvr_vtk.lines.warmup import warm_up
 
     warm_up()
 

@@ -38,7 +38,7 @@ def _child(args: list[str], env: dict[str, str] | None = None) -> dict[str, Any]
 
 
 def compile_seconds(cache_dir: str) -> tuple[float, float]:
-    """Seconds of :func:`fcvr_vtk.lines.jit.warm_up` in a new process with an empty numba cache
+    """Seconds of :func:`fcvr_vtk.lines.warmup.warm_up` in a new process with an empty numba cache
     in ``cache_dir`` (cold), then in another one with that cache filled (warm)."""
     env = {"NUMBA_CACHE_DIR": cache_dir}
     cold = _child(["compile"], env)["seconds"]
@@ -54,7 +54,7 @@ def peak_memory(path: str, iso: float) -> dict[str, Any]:
 
 def _compile() -> dict[str, Any]:
     t0 = time.perf_counter()
-    from fcvr_vtk.lines.jit import warm_up
+    from fcvr_vtk.lines.warmup import warm_up
 
     warm_up()
     return {"seconds": time.perf_counter() - t0}
@@ -64,7 +64,7 @@ def _memory(path: str, iso: float) -> dict[str, Any]:
     from fcvr_vtk.camera import Camera
     from fcvr_vtk.io import load
     from fcvr_vtk.lines import LineExtractor
-    from fcvr_vtk.lines.jit import warm_up
+    from fcvr_vtk.lines.warmup import warm_up
 
     warm_up()
     volume = load(path)

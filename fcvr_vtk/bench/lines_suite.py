@@ -25,7 +25,7 @@ from ..camera import Camera, volume_view
 from ..lines import CONTOUR, KINDS, SUGGESTIVE, LineExtractor
 from ..lines.compare import missed_fraction
 from ..lines.extract import MIN_ANGLE_DEG, MIN_STRENGTH, _polydata, tiles_of
-from ..lines.jit import warm_up
+from ..lines.warmup import warm_up
 from ..lines.tiles import RING_DEG, TILE
 from ..lines.view import eye_of
 from ..volume import Volume
@@ -150,7 +150,7 @@ def _compile_table() -> Table:
         ["first call, empty cache s", "first call, cached s"],
         [{"first call, empty cache s": cold, "first call, cached s": warm}],
         note=(
-            "fcvr_vtk.lines.jit.warm_up (every kernel, one extraction on a small torus) in a "
+            "fcvr_vtk.lines.warmup.warm_up (every kernel, one extraction on a small torus) in a "
             "fresh process, NUMBA_CACHE_DIR pointing at an empty folder, then again with the "
             "cache that run wrote. The window runs it on a worker thread at start-up, and the "
             "surface builder waits for it, so the GUI thread never compiles."

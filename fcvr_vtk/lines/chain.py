@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from .jit import kernel
+from ..jit import kernel
 
 __all__ = ["polylines", "drop_short"]
 

@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 
-from .jit import inline, kernel
+from ..jit import inline, kernel
 
 __all__ = ["CONTOUR", "SUGGESTIVE", "W2_MIN", "vertex_signs", "segments", "number", "contour_nodes",
            "suggestive_nodes", "compact"]

@@ -30,7 +30,7 @@ import math
 
 import numpy as np
 
-from .jit import inline, kernel
+from ..jit import inline, kernel
 from .mesh import counting_order
 
 __all__ = ["SYM", "SLAB", "TRUNCATE", "world_matrix", "gaussian_weights", "vertex_geometry"]

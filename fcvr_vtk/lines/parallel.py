@@ -3,7 +3,7 @@
 The thesis (§3.3.4.2, Listing 3.1) hands blocks of neighbouring cells to a fixed set of threads
 that pull the next packet from a shared counter. Here a packet is a contiguous range of an array
 already sorted by spatial block, the shared counter is the executor's queue, and the threads run
-truly in parallel because the compiled kernels (:mod:`.jit`) and VTK release the GIL. Results are
+truly in parallel because the compiled kernels (:mod:`fcvr_vtk.jit`) and VTK release the GIL. Results are
 returned in packet order, so the output does not depend on the number of threads.
 """
 

@@ -16,7 +16,7 @@ import numpy as np
 from ..camera import Camera, ViewGeometry, volume_view
 from ..errors import FcvrError
 from ..volume import Volume
-from .jit import inline, kernel
+from ..jit import inline, kernel
 from .surface import IsoSurface
 
 __all__ = ["Eye", "eye_of", "cluster_visibility"]

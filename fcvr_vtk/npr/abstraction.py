@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .jit import parallel_kernel, prange
+from ..jit import parallel_kernel, prange
 
 __all__ = ["kuwahara", "vary_saturation"]
 

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .jit import kernel, parallel_kernel, prange
+from ..jit import kernel, parallel_kernel, prange
 
 __all__ = ["gaussian_weights", "gaussian"]
 

@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from .blur import gaussian
-from .jit import kernel, parallel_kernel, prange
+from ..jit import kernel, parallel_kernel, prange
 
 __all__ = [
     "luminance",

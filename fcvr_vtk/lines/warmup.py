@@ -1,11 +1,4 @@
-"""The project's one numba convention for compiled, GIL-free kernels.
-
-Every kernel of the line extractor is ``@kernel``: compiled once per argument types, ``nogil``
-so that the extractor's own thread pool (:mod:`.parallel`) runs kernels truly in parallel —
-numba's ``prange`` would bring a second thread pool and make the result's order depend on its
-scheduling — and ``cache=True`` so that a later process loads the machine code from
-``__pycache__`` instead of compiling it again. No ``fastmath``: a reassociated sum could differ
-between two calls and break bitwise determinism.
+"""Compiling the line extractor's kernels (:mod:`fcvr_vtk.jit`) ahead of the first lines.
 
 Compiling every kernel costs seconds on a cold cache (BENCHMARKS.md reports it); :func:`warm_up`
 does it on a tiny surface, which the window runs on a worker thread at start-up so that the
@@ -17,16 +10,7 @@ from __future__ import annotations
 import threading
 import time
 
-import numba
-
-__all__ = ["kernel", "inline", "warm_up"]
-
-#: a top-level kernel: GIL released, machine code cached on disk
-kernel = numba.njit(cache=True, nogil=True, error_model="numpy")
-#: a small helper, inlined into its callers by numba itself (LLVM does not inline a helper of a
-#: helper across numba's compilation units: such a call then costs ~100 ns)
-inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
-
+__all__ = ["warm_up"]
 
 _WARM = threading.Lock()
 _warm_seconds: list[float] = []

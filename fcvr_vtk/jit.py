@@ -1,0 +1,46 @@
+"""The project's one numba convention for compiled kernels (line extractor and image filters).
+
+Every kernel is compiled with ``cache=True`` (a later process loads the machine code from
+``__pycache__`` instead of compiling it again; the ``lines`` and ``npr`` benchmarks report cold
+and warm times), ``nogil=True`` (the line extractor's own thread pool runs kernels truly in
+parallel) and ``error_model="numpy"``. No ``fastmath``: a reassociated sum could differ between
+two calls and break bitwise determinism.
+
+Pitfalls:
+
+- the line extractor uses :func:`kernel` and :func:`inline`, never ``prange``: numba's threads
+  would be a second pool next to the extractor's and make the result's order depend on their
+  scheduling. The image filters' per-pixel kernels (:func:`parallel_kernel`) run their rows with
+  ``prange``; each row's result is independent of the schedule, so they are deterministic too.
+- LLVM does not inline a helper of a helper across numba's compilation units (such a call then
+  costs ~100 ns): small helpers are :func:`inline`, which numba inlines itself.
+- OpenMP's workers spin while they wait by default; on a machine shared with other work that
+  spinning takes the cores the other workers need (measured: Kuwahara at 256² 180 ms spinning,
+  25 ms passive, on a loaded 2-core machine), so the wait policy is passive unless the user set
+  one. It must be set before numba is imported, which is why every kernel module imports numba
+  through this one.
+
+Compiling costs seconds on a cold cache; each package's ``warm_up()`` (:mod:`.lines.warmup`,
+:mod:`.npr.warmup`) does it once on tiny inputs, on a worker thread of the window.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
+import numba  # noqa: E402 (after the wait policy)
+
+__all__ = ["kernel", "inline", "parallel_kernel", "prange"]
+
+prange = numba.prange
+
+_OPTIONS = {"cache": True, "nogil": True, "error_model": "numpy"}
+
+#: a top-level serial kernel (e.g. a flood fill, which has no parallel form)
+kernel = numba.njit(**_OPTIONS)
+#: a small helper, inlined into its callers by numba itself
+inline = numba.njit(inline="always", **_OPTIONS)
+#: a kernel whose ``prange`` loops run on numba's threads
+parallel_kernel = numba.njit(parallel=True, **_OPTIONS)
