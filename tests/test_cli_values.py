@@ -82,3 +82,34 @@ def test_sigma_bound_is_the_box_diagonal():
         LineExtractor(volume, 0.0, sigma=diagonal * 1.01)
     with pytest.raises(ValueError):
         LineExtractor(volume, 0.0, sigma=float("nan"))
+
+
+@pytest.mark.parametrize(
+    "flags, message",
+    [
+        (["--light-distance", "-1"], "argument --light-distance: lighting.distance must be >= 0"),
+        (["--light-distance", "nan"], "argument --light-distance: lighting.distance must be finite"),
+        (["--shadow-step", "0"], "argument --shadow-step: lighting.shadow_step must be >= 0.05"),
+        (["--shadow-quality", "2"], "argument --shadow-quality: lighting.shadow_quality must be <= 1"),
+        (["--shadow-transition", "1.5"], "argument --shadow-transition: an integer is expected"),
+        (["--ao-radius", "9"], "argument --ao-radius: lighting.ao_radius must be <= 8"),
+        (["--ao-darkening", "x"], "argument --ao-darkening: a number is expected, got 'x'"),
+        (["--ao-opacity", "-0.1"], "argument --ao-opacity: lighting.ao_opacity must be >= 0"),
+        (["--light-direction", "0", "inf", "1"], "argument --light-direction: a finite number"),
+        (["--light-angles", "30", "nan"], "argument --light-angles: a finite number"),
+        (["--adaptive", "--ratio", "1"], "argument --ratio: adaptive.ratio must be >= 2"),
+        (["--adaptive", "--dilation", "4"], "argument --dilation: adaptive.dilation must be 0 or"),
+    ],
+)
+def test_render_lighting_and_adaptive_flags_fail_before_the_load(
+    tmp_path, capsys, monkeypatch, flags, message
+):
+    loads: list[str] = []
+    monkeypatch.setattr(
+        "fcvr_vtk.cli.render_cmd.load_source", lambda args, command: loads.append(command)
+    )
+    out = tmp_path / "x.png"
+    code, err = _run(capsys, "render", "--sample", "ct-abdomen", *flags, "-o", str(out))
+    assert code == 2 and len(err.splitlines()) == 1
+    assert message in err
+    assert loads == [] and not out.exists()

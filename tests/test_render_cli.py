@@ -163,7 +163,9 @@ def test_render_with_shadows_and_ambient_occlusion(tmp_path) -> None:
 
 def test_render_refuses_a_bad_lighting_value(tmp_path, capsys) -> None:
     out = tmp_path / "x.png"
-    code = main(["render", "--sample", "ct-abdomen", "--shadow-transition", "0", "-o", str(out)])
+    with pytest.raises(SystemExit) as exc:  # a usage error, before the scan loads
+        main(["render", "--sample", "ct-abdomen", "--shadow-transition", "0", "-o", str(out)])
+    code = exc.value.code
     err = capsys.readouterr().err
     assert code != 0 and "shadow_transition must be between 1 and 64" in err
     assert "Traceback" not in err and not out.exists()

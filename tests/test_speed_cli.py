@@ -46,7 +46,10 @@ def test_render_adaptive_writes_statistics_and_diagnostics(tmp_path, capsys) -> 
     ],
 )
 def test_bad_adaptive_options_are_one_line_errors(tmp_path, capsys, extra, message) -> None:
-    code = main(["render", "--sample", "ct-abdomen", *extra, "-o", str(tmp_path / "o.png")])
+    try:
+        code = main(["render", "--sample", "ct-abdomen", *extra, "-o", str(tmp_path / "o.png")])
+    except SystemExit as exc:  # a value out of the scene's range is a usage error
+        code = exc.code
     err = capsys.readouterr().err
     assert code != 0 and message in err and "Traceback" not in err
     assert err.count("\n") == 1

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from ..scene import AO_NEIGHBOURHOODS, LIGHT_TYPES, Scene, light_direction
+from ..scene import AO_NEIGHBOURHOODS, LIGHT_TYPES, Lighting, Scene, light_direction
+from .values import number, scene_value
 
 __all__ = ["add_lighting_arguments", "apply_lighting"]
 
@@ -30,29 +31,40 @@ def add_lighting_arguments(p: argparse.ArgumentParser) -> None:
     light = g.add_mutually_exclusive_group()
     light.add_argument(
         "--light-direction",
-        type=float,
+        type=number(),
         nargs=3,
         metavar=("X", "Y", "Z"),
         help="towards the light in eye coordinates (x right, y up, z towards the viewer)",
     )
     light.add_argument(
         "--light-angles",
-        type=float,
+        type=number(),
         nargs=2,
         metavar=("LEFT", "ABOVE"),
         help="the light LEFT degrees left of vertical, ABOVE degrees above the line of sight "
         "(default 16.7 26.6)",
     )
     g.add_argument(
-        "--light-distance", type=float, metavar="MM", help="point light: mm from the centre"
+        "--light-distance",
+        type=scene_value(Lighting, "distance"),
+        metavar="MM",
+        help="point light: mm from the centre",
     )
-    g.add_argument("--shadow-step", type=float, metavar="VOX", help="shadow-ray step in voxels")
     g.add_argument(
-        "--shadow-quality", type=float, metavar="Q", help="adaptive-sampling band, 0-1 of the range"
+        "--shadow-step",
+        type=scene_value(Lighting, "shadow_step"),
+        metavar="VOX",
+        help="shadow-ray step in voxels",
+    )
+    g.add_argument(
+        "--shadow-quality",
+        type=scene_value(Lighting, "shadow_quality"),
+        metavar="Q",
+        help="adaptive-sampling band, 0-1 of the range",
     )
     g.add_argument(
         "--shadow-transition",
-        type=int,
+        type=scene_value(Lighting, "shadow_transition"),
         metavar="N",
         help="surface entries for a full shadow (1: hard shadows)",
     )
@@ -62,9 +74,24 @@ def add_lighting_arguments(p: argparse.ArgumentParser) -> None:
     g.add_argument(
         "--ao-neighbours", type=int, choices=AO_NEIGHBOURHOODS, help="occlusion neighbourhood"
     )
-    g.add_argument("--ao-radius", type=float, metavar="VOX", help="occlusion neighbour distance")
-    g.add_argument("--ao-darkening", type=float, metavar="W", help="occlusion darkening weight")
-    g.add_argument("--ao-opacity", type=float, metavar="W", help="occlusion opacity weight")
+    g.add_argument(
+        "--ao-radius",
+        type=scene_value(Lighting, "ao_radius"),
+        metavar="VOX",
+        help="occlusion neighbour distance",
+    )
+    g.add_argument(
+        "--ao-darkening",
+        type=scene_value(Lighting, "ao_darkening"),
+        metavar="W",
+        help="occlusion darkening weight",
+    )
+    g.add_argument(
+        "--ao-opacity",
+        type=scene_value(Lighting, "ao_opacity"),
+        metavar="W",
+        help="occlusion opacity weight",
+    )
 
 
 def apply_lighting(args: argparse.Namespace, scene: Scene) -> None:

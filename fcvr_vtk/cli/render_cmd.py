@@ -12,7 +12,7 @@ from pathlib import Path
 
 from ..errors import FcvrError
 from ..initial_scene import initial_scene
-from ..scene import SHADING_MODELS, Focus, Sampling, Scene, SceneCamera
+from ..scene import SHADING_MODELS, Adaptive, Focus, Sampling, Scene, SceneCamera
 from ..styles import apply_style, describe_style, style_names
 from .lighting_args import add_lighting_arguments, apply_lighting
 from .output import check_output, write_output
@@ -69,8 +69,18 @@ def add_parser(sub) -> argparse.ArgumentParser:
         "one of the same view, sampled from its importance map; the report gets the "
         "detected / corrected / missed statistics against that frame",
     )
-    p.add_argument("--ratio", type=float, metavar="R", help="adaptive: high / low rate (>= 2)")
-    p.add_argument("--dilation", type=int, metavar="K", help="adaptive: k x k dilation (0, 3, 5...)")
+    p.add_argument(
+        "--ratio",
+        type=scene_value(Adaptive, "ratio"),
+        metavar="R",
+        help="adaptive: high / low rate (>= 2)",
+    )
+    p.add_argument(
+        "--dilation",
+        type=scene_value(Adaptive, "dilation"),
+        metavar="K",
+        help="adaptive: k x k dilation (0, 3, 5...)",
+    )
     p.add_argument(
         "--diagnostics",
         type=Path,
