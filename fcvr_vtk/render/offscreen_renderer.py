@@ -135,6 +135,23 @@ class OffscreenRenderer(SceneHolder):
             finally:
                 fcv.set_adaptive_state(view=0)
 
+    @contextlib.contextmanager
+    def _layer_pass(self, mode: int) -> Iterator[bool]:
+        """Within the block, draws render the layer ``mode`` instead of the final image, without
+        the line overlay and the style pass; yields whether the overlay had lines. All three are
+        restored after it, also on an error."""
+        fcv = self.focus_context
+        had_lines = self.overlay.has_lines
+        self.overlay.actor.SetVisibility(False)
+        self.style_pass.enabled = False
+        fcv.layer_mode = mode
+        try:
+            yield had_lines
+        finally:
+            fcv.layer_mode = sa.LAYER_FINAL
+            self.style_pass.enabled = True
+            self.overlay.actor.SetVisibility(had_lines)
+
     def time_frames(self, n: int = 3) -> list[float]:
         """Seconds of ``n`` final-image renders (after a warm-up render if none happened yet)."""
         if self.first_frame_s is None:
@@ -150,11 +167,7 @@ class OffscreenRenderer(SceneHolder):
         layers_s = 0.0
         if layers:
             t0 = time.perf_counter()
-            had_lines = self.overlay.has_lines
-            self.overlay.actor.SetVisibility(False)
-            self.style_pass.enabled = False
-            fcv.layer_mode = sa.LAYER_FOCUS_DIFFUSE
-            try:
+            with self._layer_pass(sa.LAYER_FOCUS_DIFFUSE) as had_lines:
                 with self.same_frame():
                     self._draw()
                     diffuse = read_rgba(self.window)
@@ -173,10 +186,6 @@ class OffscreenRenderer(SceneHolder):
                         fcv.layer_mode = sa.LAYER_DEPTH_ONLY
                         self._draw()
                         lines = read_rgba(self.window)
-            finally:
-                fcv.layer_mode = sa.LAYER_FINAL
-                self.style_pass.enabled = True
-                self.overlay.actor.SetVisibility(had_lines)
             layers_s = time.perf_counter() - t0
         stats = {
             "first_frame_s": self.first_frame_s,
@@ -212,17 +221,9 @@ class OffscreenRenderer(SceneHolder):
             fcv.curvature_layer = True
             fcv.sync()
         fcv.curvature_scale = 1.0 / max_curvature
-        had_lines = self.overlay.has_lines
-        self.overlay.actor.SetVisibility(False)
-        self.style_pass.enabled = False
-        fcv.layer_mode = sa.LAYER_CURVATURE
-        try:
+        with self._layer_pass(sa.LAYER_CURVATURE):
             self._draw()
             rgba = read_rgba(self.window)
-        finally:
-            fcv.layer_mode = sa.LAYER_FINAL
-            self.style_pass.enabled = True
-            self.overlay.actor.SetVisibility(had_lines)
         k = (rgba[..., :2].astype(np.float32) / 255.0 - 0.5) * 2.0 * max_curvature
         k[(rgba[..., 3] == 0) | (not fcv.focus_active)] = np.nan
         return k
