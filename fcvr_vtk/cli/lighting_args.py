@@ -9,17 +9,27 @@ from .values import number, scene_value
 
 __all__ = ["add_lighting_arguments", "apply_lighting"]
 
+#: the flags that set one numeric lighting field as given: flag, field, metavar, help
+_NUMBERS = (
+    ("--light-distance", "distance", "MM", "point light: mm from the centre"),
+    ("--shadow-step", "shadow_step", "VOX", "shadow-ray step in voxels"),
+    ("--shadow-quality", "shadow_quality", "Q", "adaptive-sampling band, 0-1 of the range"),
+    (
+        "--shadow-transition",
+        "shadow_transition",
+        "N",
+        "surface entries for a full shadow (1: hard shadows)",
+    ),
+    ("--ao-radius", "ao_radius", "VOX", "occlusion neighbour distance"),
+    ("--ao-darkening", "ao_darkening", "W", "occlusion darkening weight"),
+    ("--ao-opacity", "ao_opacity", "W", "occlusion opacity weight"),
+)
+
 #: flag destination -> lighting field, for the flags that set one field as given
 _FIELDS = {
     "light": "light",
-    "light_distance": "distance",
-    "shadow_step": "shadow_step",
-    "shadow_quality": "shadow_quality",
-    "shadow_transition": "shadow_transition",
     "ao_neighbours": "ao_neighbours",
-    "ao_radius": "ao_radius",
-    "ao_darkening": "ao_darkening",
-    "ao_opacity": "ao_opacity",
+    **{flag[2:].replace("-", "_"): field for flag, field, _, _ in _NUMBERS},
 }
 
 
@@ -44,53 +54,13 @@ def add_lighting_arguments(p: argparse.ArgumentParser) -> None:
         help="the light LEFT degrees left of vertical, ABOVE degrees above the line of sight "
         "(default 16.7 26.6)",
     )
-    g.add_argument(
-        "--light-distance",
-        type=scene_value(Lighting, "distance"),
-        metavar="MM",
-        help="point light: mm from the centre",
-    )
-    g.add_argument(
-        "--shadow-step",
-        type=scene_value(Lighting, "shadow_step"),
-        metavar="VOX",
-        help="shadow-ray step in voxels",
-    )
-    g.add_argument(
-        "--shadow-quality",
-        type=scene_value(Lighting, "shadow_quality"),
-        metavar="Q",
-        help="adaptive-sampling band, 0-1 of the range",
-    )
-    g.add_argument(
-        "--shadow-transition",
-        type=scene_value(Lighting, "shadow_transition"),
-        metavar="N",
-        help="surface entries for a full shadow (1: hard shadows)",
-    )
+    for flag, field, metavar, text in _NUMBERS:
+        g.add_argument(flag, type=scene_value(Lighting, field), metavar=metavar, help=text)
     g.add_argument(
         "--no-shadow-jitter", action="store_true", help="start every shadow ray at the same offset"
     )
     g.add_argument(
         "--ao-neighbours", type=int, choices=AO_NEIGHBOURHOODS, help="occlusion neighbourhood"
-    )
-    g.add_argument(
-        "--ao-radius",
-        type=scene_value(Lighting, "ao_radius"),
-        metavar="VOX",
-        help="occlusion neighbour distance",
-    )
-    g.add_argument(
-        "--ao-darkening",
-        type=scene_value(Lighting, "ao_darkening"),
-        metavar="W",
-        help="occlusion darkening weight",
-    )
-    g.add_argument(
-        "--ao-opacity",
-        type=scene_value(Lighting, "ao_opacity"),
-        metavar="W",
-        help="occlusion opacity weight",
     )
 
 
