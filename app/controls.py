@@ -23,8 +23,6 @@ class ValueSlider(QtWidgets.QWidget):
         self, low: float, high: float, unit: str = "", parent=None, *, decimals: int = 0
     ) -> None:
         super().__init__(parent)
-        self._low, self._high = float(low), float(high) if high > low else float(low) + 1.0
-        self._unit = unit
         self._decimals = decimals
         self.slider = QtWidgets.QSlider(QtCore.Qt.Orientation.Horizontal)
         self.slider.setRange(0, SLIDER_STEPS)
@@ -36,6 +34,14 @@ class ValueSlider(QtWidgets.QWidget):
         layout.addWidget(self.slider, 1)
         layout.addWidget(self.label)
         self.slider.valueChanged.connect(self._on_slider)
+        self.set_range(low, high, unit)
+
+    def set_range(self, low: float, high: float, unit: str = "") -> None:
+        """Span ``low`` .. ``high`` (a new scan's values) from now on, keeping the value shown."""
+        value = self.value() if hasattr(self, "_low") else low
+        self._low, self._high = float(low), float(high) if high > low else float(low) + 1.0
+        self._unit = unit
+        self.set_value(value)
 
     def value(self) -> float:
         return self._low + (self._high - self._low) * self.slider.value() / SLIDER_STEPS

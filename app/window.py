@@ -1,25 +1,42 @@
-"""The main window: the scan in a pyvistaqt view with the focus panel beside it."""
+"""The main window: the frame of the viewer.
+
+The 3-D view (pyvistaqt) in the centre under a :class:`~fcvr_app.banner.Banner`, the File /
+View / Help menus, and the panels as dock widgets the user can move, float, close and restore
+(*View → Panels*); their layout is kept in the Qt settings between runs. How a panel plugs in:
+see :mod:`fcvr_app` and :mod:`fcvr_app.dock_panels`.
+
+The window owns one observed :class:`~fcvr_vtk.scene.Scene` for its whole life. The renderer's
+handle, the line follower and the interaction-speed keeper belong to the volume shown and are
+made again when another one is (:meth:`MainWindow.show_volume`), after which
+``volume_changed`` tells the panels.
+"""
 
 from __future__ import annotations
 
 import threading
 
-from PySide6 import QtCore, QtWidgets
+from PySide6 import QtCore, QtGui, QtWidgets
 from pyvistaqt import QtInteractor
 
 import fcvr_vtk
-from fcvr_vtk import presets
-from fcvr_vtk.initial_scene import in_hounsfield_units, initial_scene
 from fcvr_vtk.npr.warmup import warm_up as npr_warm_up
-from fcvr_vtk.scene import Adaptive, Lighting, Lines, Scene, Style, TimeCritical
-from fcvr_vtk.styles import apply_style, describe_style, style_names
+from fcvr_vtk.scene import Scene
 
-from .controls import ValueSlider, check, combo
+from .banner import Banner
+from .dock_panels import PANELS, Area
 from .interaction_speed import InteractionSpeed
-from .lighting_panel import LightingPanel
 from .line_follow import LineFollower
 
-SHADING_MODELS = ["phong", "tone", "cel"]
+__all__ = ["MainWindow", "safe_title", "settings"]
+
+#: the key of the saved dock layout; bump when the set of default panels changes shape
+LAYOUT_VERSION = 1
+MENUS = ("File", "View", "Help")
+
+
+def settings() -> QtCore.QSettings:
+    """The application's persistent settings (layout, recent files)."""
+    return QtCore.QSettings("fcvr-vtk", "fcvr-vtk")
 
 
 def safe_title(volume: fcvr_vtk.Volume) -> str:
@@ -29,180 +46,191 @@ def safe_title(volume: fcvr_vtk.Volume) -> str:
 
 
 class MainWindow(QtWidgets.QMainWindow):
-    """The scan, rendered focus + context, and the controls that edit the scene.
+    """The scan, rendered focus + context, the menus and the docked panels.
 
-    ``preset`` names the preset ``scene`` was made from, for the preset chooser to show; a
-    preset chosen there is fitted to the scan as :func:`fcvr_vtk.initial_scene` fits it.
+    ``preset`` names the preset ``scene`` was made from, for the preset chooser to show.
+
+    Attributes
+    ----------
+    scene, volume, handle :
+        The observed scene, the scan shown and its renderer handle
+        (:func:`fcvr_vtk.add_focus_context`).
+    docks : dict
+        Dock title → ``QDockWidget``.
     """
+
+    #: emitted after :meth:`show_volume` replaced the scan (``volume``, ``handle``, ``speed``)
+    volume_changed = QtCore.Signal()
 
     def __init__(
         self, volume: fcvr_vtk.Volume, scene: Scene, parent=None, *, preset: str = ""
     ) -> None:
         super().__init__(parent)
-        self.volume = volume
         self.scene = scene
-        self.setWindowTitle(safe_title(volume))
-        self.resize(1100, 760)
+        self.preset_name = preset
+        self.resize(1280, 800)
+        self.setDockOptions(
+            QtWidgets.QMainWindow.DockOption.AnimatedDocks
+            | QtWidgets.QMainWindow.DockOption.AllowTabbedDocks
+            | QtWidgets.QMainWindow.DockOption.AllowNestedDocks
+        )
 
         self.view = QtInteractor(self)
         self.view.set_background("black")
-        self.setCentralWidget(self.view)
-        # the line follower observes the scene before the renderer does, so that its lines are
-        # in place when the renderer draws the frame for a change (one frame per slider step)
-        self.lines = LineFollower(self.view, volume, scene, parent=self)
+        self.banner = Banner()
+        central = QtWidgets.QWidget()
+        column = QtWidgets.QVBoxLayout(central)
+        column.setContentsMargins(0, 0, 0, 0)
+        column.setSpacing(0)
+        column.addWidget(self.banner)
+        column.addWidget(self.view, 1)
+        self.setCentralWidget(central)
         # the image filters' machine code, loaded (or compiled) before a style first needs it
         threading.Thread(target=npr_warm_up, name="npr-warm-up", daemon=True).start()
-        self.handle = fcvr_vtk.add_focus_context(self.view, volume, scene)
+
+        self.volume: fcvr_vtk.Volume | None = None
+        self.handle = None
+        self._attach(volume)
+        self._unobserve = scene.observe(self._scene_changed)
+
+        self._menus: dict[str, QtWidgets.QMenu] = {}
+        self._build_menus()
+        self.docks: dict[str, QtWidgets.QDockWidget] = {}
+        self._panels: list[QtWidgets.QWidget] = []
+        for spec in PANELS:
+            self.add_panel(spec.title, spec.factory(self), spec.area, tab=spec.tab)
+        self._default_layout = self.saveState(LAYOUT_VERSION)
+        self._restore_layout()
+
+    # -- the scan and its renderer -------------------------------------------------------
+    def _attach(self, volume: fcvr_vtk.Volume) -> None:
+        self.volume = volume
+        self.setWindowTitle(safe_title(volume))
+        # the line follower observes the scene before the renderer does, so that its lines are
+        # in place when the renderer draws the frame for a change (one frame per slider step)
+        self.lines = LineFollower(self.view, volume, self.scene, parent=self)
+        self.handle = fcvr_vtk.add_focus_context(self.view, volume, self.scene)
         self.view.reset_camera()
         self.speed = InteractionSpeed(self.view, self.handle, parent=self)
-
-        lo, hi = volume.value_range
-        self.iso = ValueSlider(lo, hi, "HU" if in_hounsfield_units(volume) else "")
-        self.iso.set_value(scene.focus.iso)
-        self.iso.valueChanged.connect(self._set_iso)
-        self.iso.slider.sliderPressed.connect(self.speed.begin)
-        self.iso.slider.sliderReleased.connect(self.speed.end)
-        self.preset = combo(presets.preset_names(), self._set_preset)
-        if preset:
-            with QtCore.QSignalBlocker(self.preset):
-                self.preset.setCurrentText(preset)
-        self.shading = combo(SHADING_MODELS, self._set_shading)
-        self.shading.setCurrentText(scene.focus.shading)
-        self.style = combo(style_names(), self._set_style)
-        for i, name in enumerate(style_names()):
-            self.style.setItemData(i, describe_style(name), QtCore.Qt.ItemDataRole.ToolTipRole)
-        with QtCore.QSignalBlocker(self.style):
-            self.style.setCurrentText(scene.style.name)
-        self.contours = check("Contours", scene.lines.contours, self._set_line_kind("contours"))
-        self.suggestive = check(
-            "Suggestive contours", scene.lines.suggestive, self._set_line_kind("suggestive")
-        )
-
-        panel = QtWidgets.QWidget()
-        form = QtWidgets.QFormLayout(panel)
-        form.addRow("Focus isovalue", self.iso)
-        form.addRow("Preset", self.preset)
-        form.addRow("Style", self.style)
-        form.addRow("Shading", self.shading)
-        form.addRow("Lines", self.contours)
-        form.addRow("", self.suggestive)
-        self.hold_fps = check(
-            "Hold the frame rate while interacting",
-            scene.time_critical.interactive,
-            self._set_hold_fps,
-        )
-        self.target_fps = QtWidgets.QDoubleSpinBox()
-        self.target_fps.setRange(0.1, 120.0)
-        self.target_fps.setDecimals(1)
-        self.target_fps.setSuffix(" fps")
-        self.target_fps.setValue(scene.time_critical.target_fps)
-        self.target_fps.valueChanged.connect(self._set_target_fps)
-        self.speed_readout = QtWidgets.QLabel(self.speed.still_text())  # updated every frame
-        self.speed_readout.setWordWrap(True)
-        self.speed.readout.connect(self.speed_readout.setText)
-        self.adaptive = check(
-            "Adaptive sampling (fewer samples where nothing was seen)",
-            scene.adaptive.enabled,
-            self._set_adaptive,
-        )
-        self.show_rate = check("Show the sampling rate", False, self._show_rate)
-        form.addRow("Speed", self.hold_fps)
-        form.addRow("Target", self.target_fps)
-        form.addRow("", self.adaptive)
-        form.addRow("", self.show_rate)
-        form.addRow(self.speed_readout)
-        self.status = QtWidgets.QLabel()
-        self.status.setWordWrap(True)
-        form.addRow(self.status)
-        dock = QtWidgets.QDockWidget("Focus", self)
-        dock.setObjectName("focus-panel")
-        dock.setWidget(panel)
-        dock.setFeatures(QtWidgets.QDockWidget.DockWidgetFeature.NoDockWidgetFeatures)
-        self.addDockWidget(QtCore.Qt.DockWidgetArea.RightDockWidgetArea, dock)
-        self.lighting = LightingPanel(scene)
-        lighting_dock = QtWidgets.QDockWidget("Lighting", self)
-        lighting_dock.setObjectName("lighting-panel")
-        lighting_dock.setWidget(self.lighting)
-        lighting_dock.setFeatures(QtWidgets.QDockWidget.DockWidgetFeature.NoDockWidgetFeatures)
-        self.addDockWidget(QtCore.Qt.DockWidgetArea.RightDockWidgetArea, lighting_dock)
-
         self.lines.attach(self.handle)
-        self._unobserve = scene.observe(self._scene_changed)
-        self._show_warnings()
+        self._show_renderer_warnings()
 
-    # -- widgets -> scene ----------------------------------------------------------------
-    def _set_iso(self, value: float) -> None:
-        self.scene.focus.iso = value
+    def _detach(self) -> None:
+        self.speed.close()
+        self.lines.close()
+        self.handle.remove()
 
-    def _set_shading(self, name: str) -> None:
-        self.scene.focus.shading = name
+    def show_volume(self, volume: fcvr_vtk.Volume, scene: Scene, preset: str = "") -> None:
+        """Show ``volume`` with the settings of ``scene`` (copied into the window's scene)."""
+        self._detach()
+        self.preset_name = preset
+        self.scene.update_from(scene)
+        self._attach(volume)
+        self.volume_changed.emit()
 
-    def _set_line_kind(self, kind: str):
-        def set_kind(on: bool) -> None:
-            setattr(self.scene.lines, kind, on)
+    # -- panels and menus ----------------------------------------------------------------
+    def add_panel(
+        self,
+        title: str,
+        widget: QtWidgets.QWidget,
+        area: Area = Area.RightDockWidgetArea,
+        *,
+        tab: bool = False,
+    ) -> QtWidgets.QDockWidget:
+        """Dock ``widget`` as the panel ``title`` in ``area`` (tabbed onto the area's first
+        panel when ``tab``), listed under *View → Panels*; returns its dock."""
+        if title in self.docks:
+            raise ValueError(f"a panel called {title!r} is already docked")
+        dock = QtWidgets.QDockWidget(title, self)
+        dock.setObjectName(f"panel-{title.lower().replace(' ', '-')}")
+        scroll = QtWidgets.QScrollArea()
+        scroll.setWidgetResizable(True)
+        scroll.setFrameShape(QtWidgets.QFrame.Shape.NoFrame)
+        scroll.setWidget(widget)
+        dock.setWidget(scroll)
+        first = next((d for d in self.docks.values() if self.dockWidgetArea(d) == area), None)
+        self.addDockWidget(area, dock)
+        if tab and first is not None:
+            self.tabifyDockWidget(first, dock)
+            first.raise_()
+        self.docks[title] = dock
+        self._panels.append(widget)
+        self._panel_menu.addAction(dock.toggleViewAction())
+        return dock
 
-        return set_kind
+    def panel(self, title: str) -> QtWidgets.QWidget:
+        """The widget of the panel ``title``."""
+        return self.docks[title].widget().widget()
 
-    def _set_hold_fps(self, on: bool) -> None:
-        self.scene.time_critical.interactive = on
+    def menu(self, name: str) -> QtWidgets.QMenu:
+        """The menu ``"File"``, ``"View"`` or ``"Help"``."""
+        return self._menus[name]
 
-    def _set_target_fps(self, fps: float) -> None:
-        self.scene.time_critical.target_fps = fps
+    def add_export_action(self, action: QtGui.QAction) -> None:
+        """Put ``action`` in the File menu's export section (above Quit)."""
+        self._menus["File"].insertAction(self._export_end, action)
 
-    def _set_adaptive(self, on: bool) -> None:
-        self.scene.adaptive.enabled = on
+    def _action(self, menu: str, text: str, slot, shortcut=None) -> QtGui.QAction:
+        action = QtGui.QAction(text, self)
+        if shortcut is not None:
+            action.setShortcut(shortcut)
+        action.triggered.connect(slot)
+        self._menus[menu].addAction(action)
+        return action
 
-    def _show_rate(self, on: bool) -> None:
-        """The diagnostic view: red high rate, green corrected, blue low rate (a uniform)."""
-        self.handle.focus_context.set_adaptive_state(view=int(on))
-        self.view.render()
+    def _build_menus(self) -> None:
+        bar = self.menuBar()
+        for name in MENUS:
+            self._menus[name] = bar.addMenu(f"&{name}")
+        keys = QtGui.QKeySequence.StandardKey
+        file_menu = self._menus["File"]
+        file_menu.addSeparator()
+        self._export_end = file_menu.addSeparator()
+        self._action("File", "&Quit", self.close, keys.Quit)
+        self._panel_menu = self._menus["View"].addMenu("&Panels")
+        self._action("View", "Reset panel &layout", self.reset_layout)
+        self._action("Help", "&About fcvr-vtk", self.show_about)
 
-    def _set_style(self, name: str) -> None:
-        apply_style(self.scene, name)
+    # -- layout --------------------------------------------------------------------------
+    def _restore_layout(self) -> None:
+        saved = settings().value("layout/state")
+        if isinstance(saved, QtCore.QByteArray):
+            self.restoreState(saved, LAYOUT_VERSION)
 
-    def _set_preset(self, name: str) -> None:
-        """Take the preset's look, fitted to the scan; the view, the line choices, the speed
-        settings, the lighting and the style stay."""
-        chosen = initial_scene(self.volume, name)
-        chosen.lines = Lines.from_dict(self.scene.lines.to_dict())
-        chosen.time_critical = TimeCritical.from_dict(self.scene.time_critical.to_dict())
-        chosen.adaptive = Adaptive.from_dict(self.scene.adaptive.to_dict())
-        chosen.lighting = Lighting.from_dict(self.scene.lighting.to_dict())
-        chosen.style = Style.from_dict(self.scene.style.to_dict())
-        self.scene.update_from(chosen, keep_camera=True)
+    def reset_layout(self) -> None:
+        """Every panel back where it starts, shown."""
+        self.restoreState(self._default_layout, LAYOUT_VERSION)
+        for dock in self.docks.values():
+            dock.show()
 
-    # -- scene -> widgets ----------------------------------------------------------------
-    def _scene_changed(self, path: str) -> None:
-        """Follow the scene, whoever changed it (a widget, the console, a loaded session)."""
-        if path in ("", "focus") or path.startswith("focus.iso"):
-            self.iso.set_value(self.scene.focus.iso)
-        if path in ("", "focus") or path.startswith("focus.shading"):
-            with QtCore.QSignalBlocker(self.shading):
-                self.shading.setCurrentText(self.scene.focus.shading)
-        if path in ("", "style") or path.startswith("style.name"):
-            with QtCore.QSignalBlocker(self.style):
-                self.style.setCurrentText(self.scene.style.name)
-        tc = self.scene.time_critical
-        with QtCore.QSignalBlocker(self.target_fps):
-            self.target_fps.setValue(tc.target_fps)
-        lines = self.scene.lines
-        for box, on in (
-            (self.contours, lines.contours),
-            (self.suggestive, lines.suggestive),
-            (self.hold_fps, tc.interactive),
-            (self.adaptive, self.scene.adaptive.enabled),
-        ):
-            with QtCore.QSignalBlocker(box):
-                box.setChecked(on)
-        self._show_warnings()
+    def layout_state(self) -> str:
+        """The dock layout as text (for a session file)."""
+        return bytes(self.saveState(LAYOUT_VERSION).toBase64()).decode("ascii")
 
-    def _show_warnings(self) -> None:
-        self.status.setText("\n".join(self.handle.renderer_warnings))
+    def restore_layout_state(self, text: str) -> bool:
+        """Put back a layout from :meth:`layout_state`; False when it does not apply."""
+        data = QtCore.QByteArray.fromBase64(text.encode("ascii"))
+        return bool(self.restoreState(data, LAYOUT_VERSION))
+
+    # -- help ----------------------------------------------------------------------------
+    def show_about(self) -> None:
+        from .about import about_text
+
+        QtWidgets.QMessageBox.about(self, "About fcvr-vtk", about_text(self.view.ren_win))
+
+    # -- scene -> frame ------------------------------------------------------------------
+    def _scene_changed(self, _path: str) -> None:
+        self._show_renderer_warnings()
+
+    def _show_renderer_warnings(self) -> None:
+        self.banner.set_messages("renderer", self.handle.renderer_warnings)
 
     def closeEvent(self, event) -> None:  # noqa: N802 (Qt name)
+        settings().setValue("layout/state", self.saveState(LAYOUT_VERSION))
         self._unobserve()
-        self.speed.close()
-        self.lighting.close_panel()
-        self.lines.close()
+        for widget in self._panels:
+            if hasattr(widget, "close_panel"):
+                widget.close_panel()
+        self._detach()
         self.view.close()
         super().closeEvent(event)

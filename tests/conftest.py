@@ -24,6 +24,18 @@ def line_kernels_compiled() -> None:
     warm_up()
 
 
+@pytest.fixture(scope="session", autouse=True)
+def app_settings_isolated(tmp_path_factory) -> None:
+    """The window's saved layout and recent files go to a folder of this run, not the user's."""
+    try:
+        from PySide6 import QtCore
+    except ImportError:
+        return
+    folder = str(tmp_path_factory.mktemp("qsettings"))
+    for fmt in (QtCore.QSettings.Format.NativeFormat, QtCore.QSettings.Format.IniFormat):
+        QtCore.QSettings.setPath(fmt, QtCore.QSettings.Scope.UserScope, folder)
+
+
 @pytest.fixture(scope="session")
 def shared_data() -> Path:
     if not SHARED_DATA.is_dir():

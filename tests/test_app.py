@@ -49,7 +49,8 @@ def test_window_shows_the_scan_and_the_slider_changes_it(window):
     assert background.mean() < 0.95, "almost nothing but background is drawn"
 
     iso_before = window.scene.focus.iso
-    window.iso.slider.setValue(window.iso.slider.value() + 150)
+    slider = window.panel("Focus").iso.slider
+    slider.setValue(slider.value() + 150)
     assert window.scene.focus.iso > iso_before, "the slider did not edit the scene"
     second = _frame(window)
     assert np.abs(second - first).mean() > 1.0, "moving the isovalue slider changed nothing"
@@ -57,9 +58,9 @@ def test_window_shows_the_scan_and_the_slider_changes_it(window):
 
 def test_scene_changes_from_the_console_reach_the_widgets(window):
     window.scene.focus.iso = 500.0
-    assert abs(window.iso.value() - 500.0) < (np.ptp(window.volume.value_range) / 900)
+    assert abs(window.panel("Focus").iso.value() - 500.0) < (np.ptp(window.volume.value_range) / 900)
     window.scene.focus.shading = "cel"
-    assert window.shading.currentText() == "cel"
+    assert window.panel("Focus").shading.currentText() == "cel"
 
 
 def test_title_names_no_file_or_patient(window):
@@ -81,7 +82,7 @@ def test_open_without_display_renders_a_png(tmp_path):
 
 def test_lines_follow_the_camera(window, qtbot):
     window.scene.focus.iso = 300.0
-    window.contours.setChecked(True)
+    window.panel("Focus").contours.setChecked(True)
     assert window.scene.lines.contours
     # the isosurface is built on a worker thread; the window stays live meanwhile
     qtbot.waitUntil(lambda: window.lines.current is not None, timeout=30_000)
@@ -98,7 +99,7 @@ def test_lines_follow_the_camera(window, qtbot):
     still = window.lines.current
     assert moving is not first and still is not moving
     assert not np.allclose(first.bounds, still.bounds), "the lines did not follow the camera"
-    window.contours.setChecked(False)
+    window.panel("Focus").contours.setChecked(False)
     assert window.lines.current is None
 
 
@@ -117,7 +118,7 @@ def test_a_preset_chosen_in_the_window_is_fitted_to_the_scan(window):
     from fcvr_vtk.initial_scene import initial_scene
     from fcvr_vtk.scene import Scene
 
-    window.preset.setCurrentText("mr-head")
+    window.panel("Focus").preset.setCurrentText("mr-head")
     fitted = initial_scene(window.volume, "mr-head").focus.iso
     assert window.scene.focus.iso == fitted != Scene.from_preset("mr-head").focus.iso
 
@@ -128,7 +129,7 @@ def test_the_preset_chooser_shows_the_scene_preset(qtbot, sample_volume):
 
     w = MainWindow(sample_volume, initial_scene(sample_volume, "ct-skin"), preset="ct-skin")
     qtbot.addWidget(w)
-    assert w.preset.currentText() == "ct-skin" and w.scene.focus.iso == -400.0
+    assert w.panel("Focus").preset.currentText() == "ct-skin" and w.scene.focus.iso == -400.0
 
 
 @pytest.mark.parametrize("offset, modality, unit", [(0, "", "HU"), (1024, "CT", "")])
@@ -142,24 +143,24 @@ def test_the_isovalue_is_labelled_hu_only_when_the_values_are_hu(qtbot, offset, 
     volume = Volume.from_array(values.astype(np.int16).reshape(32, 32, 32), modality=modality)
     w = MainWindow(volume, initial_scene(volume))
     qtbot.addWidget(w)
-    assert w.iso.label.text().endswith("HU") == (unit == "HU")
+    assert w.panel("Focus").iso.label.text().endswith("HU") == (unit == "HU")
 
 
 def test_a_replaced_focus_section_reaches_the_widgets(window):
     from fcvr_vtk.scene import Focus
 
     window.scene.focus = Focus(iso=700.0, shading="tone")
-    assert abs(window.iso.value() - 700.0) < (np.ptp(window.volume.value_range) / 900)
-    assert window.shading.currentText() == "tone"
+    assert abs(window.panel("Focus").iso.value() - 700.0) < (np.ptp(window.volume.value_range) / 900)
+    assert window.panel("Focus").shading.currentText() == "tone"
 
 
 def test_choosing_a_preset_keeps_the_view_and_the_line_choices(window):
     window.scene.camera.azimuth = 35.0
-    window.contours.setChecked(True)
-    window.preset.setCurrentText("ct-skin")
+    window.panel("Focus").contours.setChecked(True)
+    window.panel("Focus").preset.setCurrentText("ct-skin")
     assert window.scene.focus.opacity < 1.0, "the ct-skin preset was not applied"
     assert window.scene.camera.azimuth == 35.0 and window.scene.lines.contours
-    assert window.contours.isChecked()
+    assert window.panel("Focus").contours.isChecked()
 
 
 def _renders(window):
@@ -192,7 +193,7 @@ def test_an_isovalue_change_draws_one_frame(window, qtbot, lines_on):
 def test_lighting_toggles_and_sliders_edit_the_scene_live(window):
     """Shadows and AO check boxes rebuild the shader once; the light and parameter sliders are
     uniforms: they re-render without a rebuild. The panel follows console changes."""
-    panel = window.lighting
+    panel = window.panel("Lighting")
     fcv = window.handle.focus_context
     first = _frame(window)
     panel.shadows.setChecked(True)
@@ -264,22 +265,22 @@ def test_following_the_camera_with_lines_keeps_the_gui_thread_free(window, qtbot
 
 def test_the_style_chooser_styles_the_view(window):
     """Two styles chosen in the window give different frames (every frame is styled)."""
-    window.style.setCurrentText("No style")
+    window.panel("Focus").style.setCurrentText("No style")
     plain = _frame(window)
-    window.style.setCurrentText("Canny")
+    window.panel("Focus").style.setCurrentText("Canny")
     assert window.scene.style.edges == "canny" and window.scene.style.name == "Canny"
     canny = _frame(window)
-    window.style.setCurrentText("Saturation variation")
+    window.panel("Focus").style.setCurrentText("Saturation variation")
     grey = _frame(window)
     changed = lambda a, b: np.mean(np.abs(a - b).max(axis=-1) > 24)  # noqa: E731
     assert changed(plain, canny) > 0.005 and changed(canny, grey) > 0.005
     # lines are drawn darker than the surface they mark
     assert canny.sum(axis=-1).mean() < plain.sum(axis=-1).mean()
     window.scene.style.name = "Kuwahara"  # from the console: the chooser follows
-    assert window.style.currentText() == "Kuwahara"
+    assert window.panel("Focus").style.currentText() == "Kuwahara"
 
 
 def test_choosing_a_preset_keeps_the_style(window):
-    window.style.setCurrentText("DoG")
-    window.preset.setCurrentText("ct-skin")
+    window.panel("Focus").style.setCurrentText("DoG")
+    window.panel("Focus").preset.setCurrentText("ct-skin")
     assert window.scene.style.name == "DoG" and window.scene.style.edges == "dog"
