@@ -124,7 +124,6 @@ def _drop_short(offsets, conn, points, strength, min_length):
 
 def drop_short(offsets, conn, points, strength, min_length: float):
     """The polylines at least ``min_length`` (mm) long, with only the points they use
-    (renumbered in order of use): ``(offsets, connectivity, points, strength)``."""
-    if min_length <= 0 or len(offsets) < 2:
-        return offsets, conn, points, strength
+    (renumbered in order of use, also when ``min_length`` is 0): ``(offsets, connectivity,
+    points, strength)``."""
     return _drop_short(offsets, conn, points, strength, float(min_length))

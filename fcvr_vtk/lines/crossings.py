@@ -27,8 +27,8 @@ import numpy as np
 
 from ..jit import inline, kernel
 
-__all__ = ["CONTOUR", "SUGGESTIVE", "W2_MIN", "vertex_signs", "segments", "number", "contour_nodes",
-           "suggestive_nodes", "compact"]
+__all__ = ["CONTOUR", "SUGGESTIVE", "W2_MIN", "contour_segments", "suggestive_segments", "number",
+           "contour_nodes", "suggestive_nodes", "kept"]
 
 CONTOUR, SUGGESTIVE = 0, 1
 #: |w|² below which the view is along the normal and the radial direction is undefined
@@ -97,48 +97,66 @@ def radial(points, normals, shape, k1, k2, v, e, sp):
     return wsw / ww if defined else (np.float64(k1[v]) + np.float64(k2[v])) / 2
 
 
+@inline
+def _emit(face_edges, f, code, i, start, end, face):
+    """Segment ``i``: the one crossing face ``f`` whose vertex signs make ``code`` (1–6)."""
+    start[i] = face_edges[f, _LEAVE[code]]
+    end[i] = face_edges[f, _ENTER[code]]
+    face[i] = f
+
+
 @kernel
-def vertex_signs(kind, tiles, tile_vertex_start, tile_vertices, points, normals, shape, k1, k2,
-                 e, sp, near_min, positive, near, values, stamp, view_id):
-    """φ ≥ 0 (``positive``) at the vertices of ``tiles`` and, for suggestive contours, n·v ≥
-    ``near_min`` (``near``, the cheap front-facing pre-test), κ_r itself (float32, ``values``)
-    and ``view_id`` in ``stamp`` (so that the crossing points read κ_r where it was computed).
-    A vertex shared by two tiles is written twice with the same values."""
+def contour_segments(tiles, tile_vertex_start, tile_vertices, tile_start, faces, face_edges,
+                     points, normals, e, sp, positive, start, end, face):
+    """Oriented segments of n·v = 0 on the faces of ``tiles``, tile by tile: the sign of n·v at
+    the tile's vertices, then its faces (while they are in cache). Writes the start and end
+    edges and the face of each segment; returns how many.
+
+    A vertex shared by tiles of two threads is written by both with the same value, and every
+    face reads only vertices its own tile wrote, so the result does not depend on the threads.
+    """
+    count = 0
     for q in range(len(tiles)):
         t = tiles[q]
         for i in range(tile_vertex_start[t], tile_vertex_start[t + 1]):
             v = tile_vertices[i]
-            if kind == CONTOUR:
-                positive[v] = facing_sign(points, normals, v, e, sp) >= 0
-            else:
-                kr = np.float32(radial(points, normals, shape, k1, k2, v, e, sp))
-                values[v] = kr
-                stamp[v] = view_id
-                positive[v] = kr >= 0
-                near[v] = facing(points, normals, v, e, sp) >= near_min
-
-
-@kernel
-def segments(faces, face_edges, ids, ranges, positive, near, start, end, face):
-    """Oriented zero-crossing segments on the faces of ``ranges`` (rows [first, stop) of face
-    numbers, or of positions in ``ids`` when it is not empty) given ``positive`` = (φ ≥ 0) per
-    vertex; with a non-empty ``near``, faces none of whose vertices is ``near`` are skipped.
-    Writes the start and end edges and the face of each segment; returns how many."""
-    count = 0
-    indirect = len(ids) > 0
-    check = len(near) > 0
-    for r in range(ranges.shape[0]):
-        for p in range(ranges[r, 0], ranges[r, 1]):
-            f = ids[p] if indirect else p
+            positive[v] = facing_sign(points, normals, v, e, sp) >= 0
+        for f in range(tile_start[t], tile_start[t + 1]):
             a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
             code = positive[a] | (positive[b] << 1) | (positive[c] << 2)
             if code == 0 or code == 7:
                 continue
-            if check and not (near[a] or near[b] or near[c]):
+            _emit(face_edges, f, code, count, start, end, face)
+            count += 1
+    return count
+
+
+@kernel
+def suggestive_segments(tiles, tile_vertex_start, tile_vertices, tile_start, ids, faces,
+                        face_edges, points, normals, shape, k1, k2, e, sp, near_min, near,
+                        values, stamp, view_id, start, end, face):
+    """Oriented segments of κ_r = 0 on the candidate faces (``ids``, positions per tile in
+    ``tile_start``) of ``tiles`` that have a vertex with n·v ≥ ``near_min`` (the cheap
+    front-facing pre-test; the exact test is at the crossing points).
+
+    Per tile: n·v and κ_r (float32, ``values``, stamped with ``view_id`` so that
+    :func:`suggestive_nodes` reads κ_r where it was computed) at its vertices, then its candidate
+    faces. As in :func:`contour_segments`, the result does not depend on the threads."""
+    count = 0
+    for q in range(len(tiles)):
+        t = tiles[q]
+        for i in range(tile_vertex_start[t], tile_vertex_start[t + 1]):
+            v = tile_vertices[i]
+            near[v] = facing(points, normals, v, e, sp) >= near_min
+            values[v] = np.float32(radial(points, normals, shape, k1, k2, v, e, sp))
+            stamp[v] = view_id
+        for p in range(tile_start[t], tile_start[t + 1]):
+            f = ids[p]
+            a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
+            code = (values[a] >= 0) | ((values[b] >= 0) << 1) | ((values[c] >= 0) << 2)
+            if code == 0 or code == 7 or not (near[a] or near[b] or near[c]):
                 continue
-            start[count] = face_edges[f, _LEAVE[code]]
-            end[count] = face_edges[f, _ENTER[code]]
-            face[count] = f
+            _emit(face_edges, f, code, count, start, end, face)
             count += 1
     return count
 
@@ -208,26 +226,23 @@ def _lerp(values, a, b, t):
 
 @inline
 def _face_gradient(faces, f, points, phi, wx, wy, wz):
-    """(A ∇φ)·ŵ and the area A of triangle ``f``, φ (its three vertex values) linear on it: for
-    unit normal N̂ and edges e_i opposite vertex i, A ∇φ = Σ_i φ_i N̂ × e_i / 2. Weighting by A
-    makes a sum over the triangles around a point the area-weighted mean of their gradients, in
-    which near-degenerate slivers (whose gradient is ill-conditioned) count for almost
-    nothing."""
+    """(A ∇φ)·ŵ and the area A of triangle ``f``, φ (its three vertex values) linear on it.
+
+    With unit normal N̂ and edges e_i opposite vertex i, A ∇φ = Σ_i φ_i N̂ × e_i / 2 = N̂ × E / 2
+    with E = Σ_i φ_i e_i = (φ2 − φ0) u + (φ0 − φ1) v (u = p1 − p0, v = p2 − p0), so
+    (A ∇φ)·ŵ = N·(E × ŵ) / (2 |N|) with N = u × v = 2 A N̂: one cross product for the normal, one
+    for the gradient. Weighting by A makes a sum over the triangles around a point the
+    area-weighted mean of their gradients, in which near-degenerate slivers (whose gradient is
+    ill-conditioned) count for almost nothing."""
     p0, p1, p2 = faces[f, 0], faces[f, 1], faces[f, 2]
     ux, uy, uz = _sub(points, p1, p0)
     vx, vy, vz = _sub(points, p2, p0)
     nx, ny, nz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
     double_area = math.sqrt(nx * nx + ny * ny + nz * nz)
-    scale = max(double_area, 1e-30)
-    nx, ny, nz = nx / scale, ny / scale, nz / scale
-    gx = gy = gz = 0.0
-    for i in range(3):
-        a, b = faces[f, (i + 2) % 3], faces[f, (i + 1) % 3]
-        ex, ey, ez = _sub(points, a, b)
-        gx += phi[i] * (ny * ez - nz * ey)
-        gy += phi[i] * (nz * ex - nx * ez)
-        gz += phi[i] * (nx * ey - ny * ex)
-    return (gx * wx + gy * wy + gz * wz) / 2, double_area / 2
+    cu, cv = phi[2] - phi[0], phi[0] - phi[1]
+    ex, ey, ez = cu * ux + cv * vx, cu * uy + cv * vy, cu * uz + cv * vz
+    gx, gy, gz = ey * wz - ez * wy, ez * wx - ex * wz, ex * wy - ey * wx
+    return (nx * gx + ny * gy + nz * gz) / (2 * max(double_area, 1e-30)), double_area / 2
 
 
 @kernel
@@ -238,14 +253,15 @@ def suggestive_nodes(edges, edge_faces, faces, node_edge, lo, hi, points, normal
     they pass DeCarlo et al.'s (2003) tests: D_w κ_r > 0, n·v ≥ sin θ_c and strength ≥ t_d.
 
     D_ŵ κ_r is the area-weighted mean gradient of the linear κ_r over the two triangles of the
-    crossed edge, along ŵ = w/|w|; 0 where both are degenerate. κ_r at a vertex is the vertex
-    pass's float32 value where it computed one this view (``stamp``), else the same computation.
+    crossed edge, along ŵ = w/|w|; 0 where both are degenerate. It is computed only at the points
+    that pass the angle test (the others are dropped whatever their strength; theirs is left 0).
+    κ_r at a vertex is the segment pass's float32 value where it computed one this view
+    (``stamp``), else the same computation.
     """
     phi = np.empty((2, 3))
     for k in range(lo, hi):
         edge = node_edge[k]
         side_count = 1 if edge_faces[edge, 1] == edge_faces[edge, 0] else 2
-        along = area = 0.0
         at_a = at_b = 0.0
         a, b = edges[edge, 0], edges[edge, 1]
         for side in range(side_count):  # κ_r at the corners of both triangles
@@ -272,46 +288,33 @@ def suggestive_nodes(edges, edge_faces, faces, node_edge, lo, hi, points, normal
         nv = nx * vx + ny * vy + nz * vz
         wx, wy, wz = vx - nv * nx, vy - nv * ny, vz - nv * nz
         ww = wx * wx + wy * wy + wz * wz
-        w = math.sqrt(ww) if ww > W2_MIN else 1.0
+        passes = ww > W2_MIN and nv >= min_sin
+        w = math.sqrt(ww) if passes else 1.0
         wx, wy, wz = wx / w, wy / w, wz / w
-        for side in range(side_count):
+        along = area = 0.0
+        for side in range(side_count if passes else 0):
             more, extra = _face_gradient(faces, edge_faces[edge, side], points, phi[side], wx, wy,
                                          wz)
             along += more
             area += extra
         strength = (along / area if area > 0 else 0.0) * unit
         out_strength[k] = strength
-        out_ok[k] = strength > 0 and strength >= min_strength and ww > W2_MIN and nv >= min_sin
+        out_ok[k] = passes and strength > 0 and strength >= min_strength
 
 
 @kernel
-def compact(ok, start, end, face, points, strength):
-    """The segments both of whose nodes are ``ok``, and only the nodes they use, renumbered in
-    order of first use (as :func:`number` does), so that the result does not depend on the
-    segments dropped."""
-    local = np.full(len(ok), -1, np.int32)
+def kept(ok, start, end, face):
+    """The segments both of whose nodes are ``ok`` (node numbers unchanged: the polylines are
+    renumbered once, by :func:`.chain.drop_short`)."""
     keep = 0
     for i in range(len(start)):
         keep += ok[start[i]] and ok[end[i]]
     s = np.empty(keep, np.int32)
-    e = np.empty(keep, np.int32)
+    en = np.empty(keep, np.int32)
     fid = np.empty(keep, face.dtype)
-    old = np.empty(2 * keep, np.int64)
-    j = n = 0
+    j = 0
     for i in range(len(start)):
-        if not (ok[start[i]] and ok[end[i]]):
-            continue
-        for side in range(2):
-            k = start[i] if side == 0 else end[i]
-            if local[k] < 0:
-                local[k] = n
-                old[n] = k
-                n += 1
-        s[j], e[j], fid[j] = local[start[i]], local[end[i]], face[i]
-        j += 1
-    out_points = np.empty((n, 3), points.dtype)
-    out_strength = np.empty(n, strength.dtype)
-    for k in range(n):
-        out_points[k] = points[old[k]]
-        out_strength[k] = strength[old[k]]
-    return s, e, fid, out_points, out_strength
+        if ok[start[i]] and ok[end[i]]:
+            s[j], en[j], fid[j] = start[i], end[i], face[i]
+            j += 1
+    return s, en, fid

@@ -122,10 +122,7 @@ class LineExtractor:
         self._surface: IsoSurface | None = None
         self._previous: dict[str, np.ndarray] = {}
         self._previous_eye: Eye | None = None
-        # per-view scratch: one int32 per mesh edge, sign bytes per vertex
-        self._node_of: np.ndarray | None = None
-        self._signs: dict[str, np.ndarray] | None = None
-        self._kr: tuple[np.ndarray, np.ndarray] = (np.zeros(0, np.float32), np.zeros(0, np.int64))
+        self._scratch: _Scratch | None = None
         self._view_id = 0
         self.timings: dict[str, float] = {}
 
@@ -200,90 +197,85 @@ class LineExtractor:
         min_length: float = 0.0,
     ) -> dict[str, tuple]:
         """(points, strength, (offsets, connectivity)) of each kind's lines on the ``selected``
-        face ranges, in compiled packets: segments on runs of faces, then values at runs of their
-        crossing points; the faces carrying lines seed interactive mode."""
-        geometry = (surface.points, surface.normals, surface.shape, surface.k1, surface.k2)
+        tiles, in compiled packets: segments on runs of tiles, then values at runs of their
+        crossing points, then each kind's chaining beside the other's; the faces carrying lines
+        seed interactive mode."""
         view = _view(eye)
-        near_min = math.sin(math.radians(min_angle_deg)) - FRONT_SLACK
         n = len(surface.points)
-        if self._signs is None:
-            self._signs = {k: np.empty(n, np.uint8) for k in ("contours", "suggestive", "near")}
-            self._kr = (np.empty(n, np.float32), np.full(n, -1, np.int64))
-        signs = self._signs
+        if self._scratch is None:
+            self._scratch = _Scratch(n, len(surface.edges))
+        scratch = self._scratch
         self._view_id += 1
-        kr = (*self._kr, self._view_id)
-        none = np.zeros(0, np.int64)
-        ids = {"contours": none, "suggestive": surface.suggestive_faces}
-        tile_start = {"contours": surface.tiles.start, "suggestive": surface.suggestive_tile_start}
-        near = {"contours": signs["near"][:0], "suggestive": signs["near"]}
-
-        def vertices(task):
-            kind, chosen = task
-            crossings.vertex_signs(
-                KINDS.index(kind), chosen, surface.tile_vertex_start, surface.tile_vertices,
-                *geometry, *view, near_min, signs[kind], signs["near"], *kr,
-            )
-
+        near_min = math.sin(math.radians(min_angle_deg)) - FRONT_SLACK
+        tile_faces = {
+            "contours": surface.tiles.start,
+            "suggestive": surface.suggestive_tile_start,
+        }
+        vertex_count = np.diff(surface.tile_vertex_start)
         chosen = {k: np.flatnonzero(m) for k, m in selected.items()}
-        weight = np.diff(surface.tile_vertex_start)
-        tasks = [(k, part) for k, c in chosen.items() for part in _split_ids(c, weight, threads)]
-        map_ordered(vertices, tasks, threads)
+        self.timings["faces_visited"] = sum(
+            int(np.diff(tile_faces[k]).take(c).sum()) for k, c in chosen.items()
+        ) / max(1, len(surface.faces) * len(chosen))
 
         def segments(task):
-            kind, ranges = task
-            size = int((ranges[:, 1] - ranges[:, 0]).sum())
+            kind, part = task
+            size = int(np.diff(tile_faces[kind]).take(part).sum())
             start, end = np.empty(size, np.int32), np.empty(size, np.int32)
             face = np.empty(size, np.int64)
-            n = crossings.segments(
-                surface.faces, surface.face_edges, ids[kind], ranges, signs[kind], near[kind],
-                start, end, face,
-            )
-            return start[:n], end[:n], face[:n]
+            tiling = (part, surface.tile_vertex_start, surface.tile_vertices, tile_faces[kind])
+            if kind == "contours":
+                count = crossings.contour_segments(
+                    *tiling, surface.faces, surface.face_edges, surface.points, surface.normals,
+                    *view, scratch.positive, start, end, face,
+                )
+            else:
+                count = crossings.suggestive_segments(
+                    *tiling, surface.suggestive_faces, surface.faces, surface.face_edges,
+                    surface.points, surface.normals, surface.shape, surface.k1, surface.k2, *view,
+                    near_min, scratch.near, scratch.kr, scratch.stamp, self._view_id, start, end, face,
+                )
+            return start[:count], end[:count], face[:count]
 
-        ranges = {k: _ranges(tile_start[k], m) for k, m in selected.items()}
-        self.timings["faces_visited"] = sum(
-            int((r[:, 1] - r[:, 0]).sum()) for r in ranges.values()
-        ) / max(1, len(surface.faces) * len(ranges))
-        tasks = [(k, part) for k, r in ranges.items() for part in _split(r, threads)]
-        found: dict[str, list] = {k: [] for k in selected}
+        weight = {k: vertex_count + np.diff(tile_faces[k]) for k in chosen}
+        tasks = [(k, p) for k, c in chosen.items() for p in _split_ids(c, weight[k], threads)]
+        found: dict[str, list] = {k: [] for k in chosen}
         for (kind, _), result in zip(tasks, map_ordered(segments, tasks, threads)):
             found[kind].append(result)
-        if self._node_of is None:
-            self._node_of = np.full(len(surface.edges), -1, np.int32)
-        numbered = {}
-        for kind, results in found.items():
-            start, end, face = (np.concatenate(x) for x in zip(*results))
-            node_edge, first, last = crossings.number(start, end, self._node_of)
-            numbered[kind] = (node_edge, first, last, face)
-        values = self._node_values(surface, eye, numbered, kr, threads, min_angle_deg, min_strength)
-        parts = {}
-        self._previous.update((k, np.zeros(0, np.int64)) for k in selected)
-        for kind, (node_edge, start, end, face) in numbered.items():
+
+        def numbered(kind):
+            start, end, face = (np.concatenate(x) for x in zip(*found[kind] or [[_NONE] * 3]))
+            return (*crossings.number(start, end, scratch.node_of(kind)), face)
+
+        kinds = list(chosen)
+        nodes = dict(zip(kinds, map_ordered(numbered, kinds, min(threads, len(kinds)))))
+        values = self._node_values(
+            surface, eye, nodes, threads, min_angle_deg, min_strength
+        )
+
+        def polylines(kind):
+            node_edge, start, end, face = nodes[kind]
             points, strength, ok = values[kind]
             if ok is not None:  # suggestive: both ends must pass the thresholds
-                start, end, face, points, strength = crossings.compact(
-                    ok, start, end, face, points, strength
+                start, end, face = crossings.kept(ok, start, end, face)
+            lines = chain.polylines(start, end, len(points))
+            if ok is not None:
+                offsets, conn, points, strength = chain.drop_short(
+                    *lines, points, strength, min_length
                 )
-            parts[kind] = (points, strength, start, end)
+                lines = (offsets, conn)
+            return (points, strength, lines), face
+
+        out = {}
+        self._previous.update((k, np.zeros(0, np.int64)) for k in selected)
+        for kind, (lines, face) in zip(kinds, map_ordered(polylines, kinds, threads)):
+            out[kind] = lines
             self._previous[kind] = face
         self._previous_eye = eye
-        chained = map_ordered(
-            lambda k: chain.polylines(parts[k][2], parts[k][3], len(parts[k][0])),
-            list(parts),
-            threads if sum(len(p[2]) for p in parts.values()) >= VIEW_PACKET else 1,
-        )
-        out = {k: (*parts[k][:2], lines) for k, lines in zip(list(parts), chained)}
-        if "suggestive" in out:
-            points, strength, (offsets, conn) = out["suggestive"]
-            offsets, conn, points, strength = chain.drop_short(
-                offsets, conn, points, strength, min_length
-            )
-            out["suggestive"] = (points, strength, (offsets, conn))
         return out
 
-    def _node_values(self, surface, eye, numbered, kr, threads, min_angle_deg, min_strength):
+    def _node_values(self, surface, eye, numbered, threads, min_angle_deg, min_strength):
         """Points, strengths and (suggestive) threshold tests of every kind's crossing points,
-        in packets of nodes (``kr``: the vertex pass's κ_r values, stamps and view number)."""
+        in packets of nodes."""
         view = _view(eye)
         out = {}
         tasks = []
@@ -307,7 +299,8 @@ class LineExtractor:
                 crossings.suggestive_nodes(
                     surface.edges, surface.edge_faces, surface.faces, node_edge, lo, hi,
                     surface.points, surface.normals, surface.shape, surface.k1, surface.k2,
-                    *view, *kr, math.sin(math.radians(min_angle_deg)), min_strength,
+                    *view, self._scratch.kr, self._scratch.stamp, self._view_id,
+                    math.sin(math.radians(min_angle_deg)), min_strength,
                     surface.feature_size**2, points, strength, ok,
                 )
 
@@ -330,6 +323,28 @@ class LineExtractor:
         return out
 
 
+_NONE = np.zeros(0, np.int32)
+
+
+class _Scratch:
+    """Per-view work arrays of one extractor, allocated once: sign bytes and κ_r (float32, with
+    its stamp) per vertex, and per kind one int32 per mesh edge for :func:`.crossings.number`
+    (left all −1 after each use), so that both kinds are numbered side by side."""
+
+    def __init__(self, n_vertices: int, n_edges: int) -> None:
+        self.positive = np.empty(n_vertices, np.uint8)
+        self.near = np.empty(n_vertices, np.uint8)
+        self.kr = np.empty(n_vertices, np.float32)
+        self.stamp = np.full(n_vertices, -1, np.int64)  # view number of each κ_r
+        self.n_edges = n_edges
+        self._node_of: dict[str, np.ndarray] = {}
+
+    def node_of(self, kind: str) -> np.ndarray:
+        if kind not in self._node_of:
+            self._node_of[kind] = np.full(self.n_edges, -1, np.int32)
+        return self._node_of[kind]
+
+
 def _view(eye: Eye) -> tuple[np.ndarray, float]:
     """(e, sp) of :func:`.crossings.toward_eye`: the vector towards the eye from p is e − sp p."""
     if eye.parallel:
@@ -343,18 +358,6 @@ def _turn_deg(previous: Eye | None, eye: Eye) -> float:
         return 0.0
     cos = float(np.clip(np.dot(previous.direction, eye.direction), -1.0, 1.0))
     return math.degrees(math.acos(cos))
-
-
-def _ranges(start: np.ndarray, selected: np.ndarray) -> np.ndarray:
-    """Rows [start[r], start[r + 1]) of the ``selected`` r, neighbours merged, empty ones out."""
-    first, stop = start[:-1][selected], start[1:][selected]
-    keep = stop > first
-    first, stop = first[keep], stop[keep]
-    if len(first) == 0:
-        return np.zeros((0, 2), np.int64)
-    new = np.r_[True, first[1:] != stop[:-1]]
-    last = np.r_[np.flatnonzero(new)[1:] - 1, len(first) - 1]
-    return np.stack([first[new], stop[last]], axis=1).astype(np.int64)
 
 
 def tiles_of(surface: IsoSurface, face_ids: np.ndarray) -> np.ndarray:
@@ -372,25 +375,6 @@ def _split_ids(ids: np.ndarray, weight: np.ndarray, threads: int) -> list[np.nda
     count = max(1, min(threads, int(cum[-1]) // VIEW_PACKET))
     cuts = np.searchsorted(cum, [round(p * cum[-1] / count) for p in range(1, count)])
     return [part for part in np.split(ids, cuts) if len(part)]
-
-
-def _split(ranges: np.ndarray, threads: int) -> list[np.ndarray]:
-    """``ranges`` cut into one run of about equal face count per thread (fewer when small)."""
-    before = np.r_[0, np.cumsum(ranges[:, 1] - ranges[:, 0])]
-    total = int(before[-1])
-    count = max(1, min(threads, total // VIEW_PACKET))
-    if count == 1:
-        return [ranges]
-    parts = []
-    for p in range(count):
-        lo, hi = round(p * total / count), round((p + 1) * total / count)
-        first = int(np.searchsorted(before, lo, "right")) - 1  # the row holding position lo
-        last = int(np.searchsorted(before, hi, "left")) - 1  # ... and position hi − 1
-        part = ranges[first : last + 1].copy()
-        part[0, 0] += lo - before[first]
-        part[-1, 1] = ranges[last, 0] + hi - before[last]
-        parts.append(part)
-    return parts
 
 
 def _polydata(parts: dict):
