@@ -109,7 +109,8 @@ class MainWindow(QtWidgets.QMainWindow):
         # the line follower observes the scene before the renderer does, so that its lines are
         # in place when the renderer draws the frame for a change (one frame per slider step)
         self.lines = LineFollower(self.view, volume, self.scene, parent=self)
-        self.handle = fcvr_vtk.add_focus_context(self.view, volume, self.scene)
+        # lines come from the follower (threaded, interactive while dragging), not the handle
+        self.handle = fcvr_vtk.add_focus_context(self.view, volume, self.scene, follow_lines=False)
         self.view.reset_camera()
         self.speed = InteractionSpeed(self.view, self.handle, parent=self)
         self.lines.attach(self.handle)

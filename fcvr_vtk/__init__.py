@@ -1,8 +1,29 @@
 """fcvr-vtk: focus + context direct volume rendering of medical scans on VTK.
 
+The public surface is what this module lists in ``__all__``; everything else (submodules, names
+with a leading underscore) is private by convention and may change between versions.
+
+- loading: :func:`load` (DICOM folder or file, NRRD, NIfTI, MetaImage, .vti), :class:`Volume`,
+  :func:`as_volume` (a ``pyvista.ImageData`` or numpy array, accepted wherever a Volume is),
+  :func:`scan_dicom`, :func:`sample_path`;
+- the scene: :class:`Scene` and its sections (:class:`Focus`, :class:`Context`,
+  :class:`Sampling`, :class:`SceneCamera`, :class:`Lines`, :class:`TimeCritical`,
+  :class:`Adaptive`, :class:`Lighting`, :class:`Style`), :class:`Camera`,
+  :func:`initial_scene`, presets (:func:`preset_names`, :func:`describe_preset`) and styles
+  (:func:`style_names`, :func:`describe_style`, :func:`apply_style`);
+- rendering: :func:`render_image` / :class:`OffscreenRenderer` (numpy images and layers),
+  :func:`add_focus_context` (any PyVista plotter, Jupyter included);
+- lines: :func:`extract_lines`, :class:`LineExtractor`;
+- image-space NPR filters as VTK algorithms: :class:`CannyFilter`, :class:`SobelFilter`,
+  :class:`DifferenceOfGaussiansFilter`, :class:`KuwaharaFilter`, :class:`SaturationFilter`.
+
+Examples
+--------
 >>> import fcvr_vtk as fc
->>> volume = fc.load("scan/")                                   # doctest: +SKIP
->>> result = fc.render_image(volume, fc.Scene.from_preset("ct-bone"))  # doctest: +SKIP
+>>> volume = fc.load(fc.sample_path("ct-abdomen"))
+>>> result = fc.render_image(volume, fc.Scene.from_preset("ct-bone"), size=(64, 64))
+>>> result.rgba.shape
+(64, 64, 4)
 
 The library imports no Qt; the desktop application lives in ``fcvr_app``. The rendering and
 line-drawing parts are imported on first use, so ``import fcvr_vtk`` (and ``fcvr --version``)
@@ -30,11 +51,23 @@ _LAZY = {
     "scan_dicom": "fcvr_vtk.io",
     "DicomScan": "fcvr_vtk.io",
     "SeriesInfo": "fcvr_vtk.io",
-    "UnreadableFile": "fcvr_vtk.io",
     "LoadWarning": "fcvr_vtk.io",
-    "default_memory_budget": "fcvr_vtk.io",
+    "as_volume": "fcvr_vtk.volume_input",
     "Scene": "fcvr_vtk.scene",
+    "Focus": "fcvr_vtk.scene",
+    "Context": "fcvr_vtk.scene",
+    "Sampling": "fcvr_vtk.scene",
+    "SceneCamera": "fcvr_vtk.scene",
+    "Lines": "fcvr_vtk.scene",
+    "TimeCritical": "fcvr_vtk.scene",
+    "Adaptive": "fcvr_vtk.scene",
+    "Lighting": "fcvr_vtk.scene",
+    "Style": "fcvr_vtk.scene",
     "preset_names": "fcvr_vtk.presets",
+    "describe_preset": "fcvr_vtk.presets",
+    "style_names": "fcvr_vtk.styles",
+    "describe_style": "fcvr_vtk.styles",
+    "apply_style": "fcvr_vtk.styles",
     "sample_path": "fcvr_vtk.samples",
     "render_image": "fcvr_vtk.render",
     "add_focus_context": "fcvr_vtk.render",
@@ -42,8 +75,14 @@ _LAZY = {
     "FocusContextVolume": "fcvr_vtk.render",
     "OffscreenRenderer": "fcvr_vtk.render",
     "RenderResult": "fcvr_vtk.render",
+    "ClientSideRenderingWarning": "fcvr_vtk.render",
     "extract_lines": "fcvr_vtk.lines",
     "LineExtractor": "fcvr_vtk.lines",
+    "CannyFilter": "fcvr_vtk.npr",
+    "SobelFilter": "fcvr_vtk.npr",
+    "DifferenceOfGaussiansFilter": "fcvr_vtk.npr",
+    "KuwaharaFilter": "fcvr_vtk.npr",
+    "SaturationFilter": "fcvr_vtk.npr",
 }
 
 __all__ = [

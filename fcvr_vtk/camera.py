@@ -36,6 +36,11 @@ class Camera:
         Magnification (> 0); 1 fits the whole volume in the view.
     parallel : bool
         Parallel (orthographic) projection instead of perspective.
+
+    Examples
+    --------
+    >>> Camera(azimuth=90).azimuth        # seen from the patient's left
+    90.0
     """
 
     azimuth: float = 0.0

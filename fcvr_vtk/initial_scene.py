@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -36,6 +36,7 @@ from .presets import value_span
 from .samples import sample_preset
 from .scene import Scene
 from .volume import Volume
+from .volume_input import VolumeLike, as_volume
 
 __all__ = ["initial_scene", "choose_preset", "in_hounsfield_units"]
 
@@ -165,8 +166,36 @@ def _map_values(scene: Scene, m: Callable[[float], float]) -> None:
     )
 
 
-def initial_scene(volume: Volume, preset: str | None = None, sample: str | None = None) -> Scene:
-    """The scene to open ``volume`` with (see the module docstring for the rules)."""
+def initial_scene(
+    volume: VolumeLike,
+    preset: str | None = None,
+    sample: str | None = None,
+    *,
+    spacing: Sequence[float] | None = None,
+) -> Scene:
+    """The scene to open ``volume`` with (see the module docstring for the rules).
+
+    Parameters
+    ----------
+    volume : Volume, pyvista.ImageData or numpy.ndarray
+        The scan (see :func:`fcvr_vtk.as_volume`); its modality and value range choose and fit
+        the preset.
+    preset : str, optional
+        A preset name (:func:`fcvr_vtk.preset_names`) to start from instead of the chosen one.
+    sample : str, optional
+        The embedded sample ``volume`` came from: its own preset.
+    spacing : sequence of 3 floats, optional
+        Voxel size in mm when ``volume`` is a numpy array.
+
+    Examples
+    --------
+    >>> import fcvr_vtk as fc
+    >>> volume = fc.load(fc.sample_path("ct-abdomen"))
+    >>> scene = fc.initial_scene(volume)
+    >>> scene.focus.iso > 100                 # bone, in HU
+    True
+    """
+    volume = as_volume(volume, spacing)
     name = choose_preset(volume, preset, sample)
     scene = Scene.from_preset(name)
     if name.startswith("ct-"):

@@ -16,7 +16,7 @@ from typing import Any
 
 from .errors import SceneError
 
-__all__ = ["preset_names", "describe", "preset", "value_span"]
+__all__ = ["preset_names", "describe", "describe_preset", "preset", "value_span"]
 
 
 @cache
@@ -26,12 +26,24 @@ def _catalogue() -> dict[str, dict[str, Any]]:
 
 
 def preset_names() -> list[str]:
-    """Every preset name, in file order."""
+    """Every preset name, in file order.
+
+    Examples
+    --------
+    >>> "ct-bone" in preset_names()
+    True
+    """
     return list(_catalogue())
 
 
 def describe(name: str) -> str:
-    """The one-line description of preset ``name``."""
+    """The one-line description of preset ``name``.
+
+    Examples
+    --------
+    >>> describe("ct-bone")
+    'CT: opaque bone (220 HU) over translucent soft tissue'
+    """
     return _entry(name)["description"]
 
 
@@ -52,3 +64,7 @@ def _entry(name: str) -> dict[str, Any]:
     if name not in found:
         raise SceneError(f"unknown preset {name!r}; known presets: {', '.join(found)}")
     return found[name]
+
+
+#: the public name, ``fcvr_vtk.describe_preset``
+describe_preset = describe

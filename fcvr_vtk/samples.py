@@ -51,7 +51,13 @@ def _sample(name: str) -> Sample:
 
 
 def sample_path(name: str) -> Path:
-    """The file of the embedded sample ``name``; a clear error names the known ones."""
+    """The file of the embedded sample ``name``; a clear error names the known ones.
+
+    Examples
+    --------
+    >>> sample_path("engine").suffix
+    '.vti'
+    """
     return _sample(name).path
 
 

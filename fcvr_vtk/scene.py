@@ -310,6 +310,13 @@ class Focus(_Section):
         Refinement stops early once the hit is known to this many voxels (bisection: half the
         bracket; secant: the bracket or its last move); default 0.01, a fifth of the 0.05-voxel
         accuracy goal; 0 always runs all ``bisection`` steps (the thesis's behaviour).
+
+    Examples
+    --------
+    >>> scene = Scene()
+    >>> scene.focus.iso, scene.focus.shading = 300.0, "tone"
+    >>> scene.focus.iso
+    300.0
     """
 
     _section: ClassVar[str] = "focus"
@@ -358,6 +365,13 @@ class Context(_Section):
     gradient_opacity : list of (gradient magnitude, factor)
         Optional gradient-magnitude opacity modulation (data units per mm); empty turns it off.
         This uses VTK's own per-sample gradient and costs several times a plain frame.
+
+    Examples
+    --------
+    >>> scene = Scene.from_preset("ct-bone")
+    >>> scene.context.opacity_scale = 0.5        # half as opaque; a uniform
+    >>> len(scene.context.opacity_points) > 1
+    True
     """
 
     _section: ClassVar[str] = "context"
@@ -387,6 +401,11 @@ class Sampling(_Section):
         Distance between samples in voxels of the smallest spacing (0.05–16, default 0.5).
     jitter : bool
         Offset each ray's start randomly (VTK's jittering) to trade banding for noise.
+
+    Examples
+    --------
+    >>> scene = Scene()
+    >>> scene.sampling.step = 0.25             # a quarter of the finest voxel spacing
     """
 
     _section: ClassVar[str] = "sampling"
@@ -397,7 +416,13 @@ class Sampling(_Section):
 
 @dataclasses.dataclass(repr=False)
 class SceneCamera(_Section, Camera):
-    """:class:`fcvr_vtk.camera.Camera` with validated, observed fields (see ``Camera``)."""
+    """:class:`fcvr_vtk.camera.Camera` with validated, observed fields (see ``Camera``).
+
+    Examples
+    --------
+    >>> scene = Scene()
+    >>> scene.camera.azimuth = 90.0            # observed: a plotter's camera follows
+    """
 
     _section: ClassVar[str] = "camera"
 
@@ -437,6 +462,12 @@ class Lines(_Section):
         Voxels by which a line may lie behind the focus surface and still show. On top of it the
         renderer adds the depth the surface spans across ``width`` pixels (a slope-scaled offset),
         so silhouettes drawn on the surface, where it is seen edge-on, are not hidden by it.
+
+    Examples
+    --------
+    >>> scene = Scene()
+    >>> scene.lines.contours, scene.lines.suggestive = True, True
+    >>> scene.lines.width = 1.5
     """
 
     _section: ClassVar[str] = "lines"
@@ -483,6 +514,11 @@ class TimeCritical(_Section):
     gain : float
         The fraction of Eq 4.1's correction applied per frame, in log space (1: the thesis's
         undamped rule; smaller is steadier and slower to follow).
+
+    Examples
+    --------
+    >>> scene = Scene()
+    >>> scene.time_critical.target_fps = 10.0
     """
 
     _section: ClassVar[str] = "time_critical"
@@ -519,6 +555,11 @@ class Adaptive(_Section):
     motion : bool
         Adapt the dilation to the camera motion (beyond the thesis, its §6.2.1): none while
         zooming out, stretched along the image motion while rotating or panning.
+
+    Examples
+    --------
+    >>> scene = Scene()
+    >>> scene.adaptive.enabled = True
     """
 
     _section: ClassVar[str] = "adaptive"
@@ -599,6 +640,11 @@ class Lighting(_Section):
     ao_opacity : float in [0, 1]
         How far an occluded sample's opacity moves towards its most opaque neighbour's (so the
         transparent side of a boundary shows as a dark rim); 0 keeps the opacity.
+
+    Examples
+    --------
+    >>> scene = Scene()
+    >>> scene.lighting.shadows, scene.lighting.ao = True, True
     """
 
     _section: ClassVar[str] = "lighting"
@@ -682,6 +728,13 @@ class Style(_Section):
         above b fully one; linear between.
     contour_c : float
         The silhouette exponent c: larger draws thinner contours.
+
+    Examples
+    --------
+    >>> scene = Scene()
+    >>> scene.style.edges = "canny"            # or apply_style(scene, "Canny")
+    >>> scene.style.active
+    True
     """
 
     _section: ClassVar[str] = "style"

@@ -36,12 +36,24 @@ def _catalogue() -> dict[str, dict[str, Any]]:
 
 
 def style_names() -> list[str]:
-    """Every style name, in file order (the study's order first)."""
+    """Every style name, in file order (the study's order first).
+
+    Examples
+    --------
+    >>> style_names()[:3]
+    ['No style', 'Sobel', 'DoG']
+    """
     return list(_catalogue())
 
 
 def describe_style(name: str) -> str:
-    """The one-line description of style ``name``."""
+    """The one-line description of style ``name``.
+
+    Examples
+    --------
+    >>> isinstance(describe_style("Canny"), str)
+    True
+    """
     return _entry(name)["description"]
 
 
@@ -54,7 +66,15 @@ def style_scene(name: str) -> dict[str, dict[str, Any]]:
 
 
 def apply_style(scene: Scene, name: str) -> None:
-    """Give ``scene`` style ``name``; its observers are told once (path ``""``)."""
+    """Give ``scene`` style ``name``; its observers are told once (path ``""``).
+
+    Examples
+    --------
+    >>> scene = Scene.from_preset("ct-bone")
+    >>> apply_style(scene, "Canny")
+    >>> scene.style.edges
+    'canny'
+    """
     styled = scene.copy()
     styled.update(style_scene(name))
     scene.update_from(styled)

@@ -39,6 +39,11 @@ class PatientIdentity:
 
     They are kept apart from the volume's metadata so that nothing that logs, prints or writes
     metadata can leak them. ``repr`` and ``str`` are redacted; read the fields explicitly.
+
+    Examples
+    --------
+    >>> PatientIdentity(name="Doe^Jane")
+    PatientIdentity(<redacted: name>)
     """
 
     name: str = ""
@@ -84,6 +89,13 @@ class Volume:
         Free, non-identifying information (window/level, series UID, warnings...).
     identity : PatientIdentity
         Patient identifiers; never logged or written.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> v = Volume(np.zeros((20, 30, 40), np.int16), spacing=(0.5, 0.5, 2.0), modality="CT")
+    >>> v.dimensions, float(v.bounds[1])
+    ((40, 30, 20), 19.5)
     """
 
     def __init__(

@@ -83,6 +83,14 @@ def load(
         truncated or corrupt file, a colour image, 5-D data, no finite voxel.
     MemoryBudgetError
         The volume would exceed the memory budget.
+
+    Examples
+    --------
+    >>> import fcvr_vtk as fc
+    >>> volume = fc.load(fc.sample_path("ct-abdomen"))
+    >>> volume.dimensions, volume.spacing
+    ((122, 101, 112), (3.0, 3.0, 3.0))
+    >>> fc.load("dicom/folder/", series=1)           # doctest: +SKIP
     """
     start = time.perf_counter()
     budget = resolve_budget(memory_budget)

@@ -45,6 +45,12 @@ class SeriesInfo:
     positions where the scan read every file's header, and the number of files for a series that
     GDCM's scanner collected; a series with several images per position (4-D) is reduced to its
     first volume when read, with a warning.
+
+    Examples
+    --------
+    >>> info = scan_dicom("dicom/folder/")[0]        # doctest: +SKIP
+    >>> info.modality, info.dims                      # doctest: +SKIP
+    ('CT', (512, 512, 275))
     """
 
     uid: str
@@ -86,7 +92,14 @@ class SeriesInfo:
 
 @dataclasses.dataclass(frozen=True)
 class DicomScan(Sequence[SeriesInfo]):
-    """The series found in a folder (a sequence of :class:`SeriesInfo`) and the files skipped."""
+    """The series found in a folder (a sequence of :class:`SeriesInfo`) and the files skipped.
+
+    Examples
+    --------
+    >>> scan = scan_dicom("dicom/folder/")              # doctest: +SKIP
+    >>> scan.select(None).description, len(scan.unreadable)   # doctest: +SKIP
+    ('CHEST 1.0 B30f', 0)
+    """
 
     folder: Path
     series: tuple[SeriesInfo, ...]
@@ -236,6 +249,13 @@ def scan_dicom(folder: str | Path, *, progress: ProgressCallback | None = None) 
     Returns a :class:`DicomScan`: a sequence of :class:`SeriesInfo` (UID, description, modality,
     dims, files in slice order), ordered by the path of their first file, with
     ``.unreadable`` listing each skipped file with its reason. Never raises for a bad file.
+
+    Examples
+    --------
+    >>> scan = scan_dicom("dicom/folder/")                       # doctest: +SKIP
+    >>> [(s.modality, s.dims) for s in scan]                      # doctest: +SKIP
+    [('CT', (512, 512, 275)), ('SR', (1, 1, 1))]
+    >>> volume = fcvr_vtk.load(scan, series=0)                     # doctest: +SKIP
     """
     folder = Path(folder)
     if not folder.is_dir():

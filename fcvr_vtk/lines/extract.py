@@ -44,6 +44,7 @@ import numpy as np
 
 from ..errors import FcvrError, ParameterError
 from ..volume import Volume
+from ..volume_input import VolumeLike, as_volume
 from . import chain, crossings, tiles
 from .parallel import map_ordered, packets, resolve_threads
 from .surface import IsoSurface, build_surface
@@ -93,8 +94,9 @@ class LineExtractor:
 
     Parameters
     ----------
-    volume : Volume
-        The scan; derivatives use its spacing and direction matrix.
+    volume : Volume, pyvista.ImageData or numpy.ndarray
+        The scan (see :func:`fcvr_vtk.as_volume`); derivatives use its spacing and direction
+        matrix.
     iso : float
         The focus isovalue, in the volume's units. The region above it is "inside": normals point
         out of it.
@@ -104,6 +106,8 @@ class LineExtractor:
         Scale (mm) at which derivatives are measured: the standard deviation of a Gaussian
         applied before differencing (default: the finest voxel spacing; 0: none). Curvature of
         raw scans is mostly noise; see :func:`~fcvr_vtk.lines.surface.smoothed`.
+    spacing : sequence of 3 floats, optional
+        Voxel size in mm when ``volume`` is a numpy array.
 
     Examples
     --------
@@ -113,8 +117,15 @@ class LineExtractor:
     """
 
     def __init__(
-        self, volume: Volume, iso: float, threads: int | None = None, sigma: float | None = None
+        self,
+        volume: VolumeLike,
+        iso: float,
+        threads: int | None = None,
+        sigma: float | None = None,
+        *,
+        spacing: Sequence[float] | None = None,
     ) -> None:
+        volume = as_volume(volume, spacing)
         self.volume = volume
         self.iso = float(iso)
         self.threads = resolve_threads(threads)
@@ -404,25 +415,59 @@ def _polydata(parts: dict):
 
 
 def extract_lines(
-    volume: Volume,
+    volume: VolumeLike,
     iso: float,
     camera,
     kinds: str | Sequence[str] = KINDS,
     mode: str = "full",
     threads: int | None = None,
+    *,
+    spacing: Sequence[float] | None = None,
     **thresholds: float,
 ):
     """Contours and suggestive contours of ``volume``'s isosurface at ``iso`` seen by ``camera``.
 
     A one-shot :class:`LineExtractor`; keep one of those to move the camera without recomputing
-    the view-independent stage. ``thresholds``: ``min_angle_deg`` (default
-    :data:`MIN_ANGLE_DEG`), ``min_strength`` (default :data:`MIN_STRENGTH`) and ``min_length``
-    (mm; default :data:`MIN_LENGTH_VOXELS` voxels).
-    Returns a ``pyvista.PolyData`` of polylines with cell data ``kind`` (0 contour,
-    1 suggestive) and point data ``strength``; it is empty when ``iso`` is outside the data or
-    the surface is flat.
+    the view-independent stage.
+
+    Parameters
+    ----------
+    volume : Volume, pyvista.ImageData or numpy.ndarray
+        The scan (see :func:`fcvr_vtk.as_volume`).
+    iso : float
+        The isovalue, in the volume's units.
+    camera : Camera, scene.camera, ViewGeometry or vtkCamera
+        The view (a pyvista plotter's ``plotter.camera`` is a ``vtkCamera``).
+    kinds : str or sequence of str
+        ``"contours"`` and/or ``"suggestive"``.
+    mode : str
+        ``"full"`` (every line) or ``"interactive"`` (near the previous frame's lines).
+    threads : int, optional
+        Worker threads (default every CPU).
+    spacing : sequence of 3 floats, optional
+        Voxel size in mm when ``volume`` is a numpy array.
+    **thresholds : float
+        ``min_angle_deg`` (default :data:`MIN_ANGLE_DEG`), ``min_strength`` (default
+        :data:`MIN_STRENGTH`) and ``min_length`` (mm; default :data:`MIN_LENGTH_VOXELS` voxels).
+
+    Returns
+    -------
+    pyvista.PolyData
+        Polylines with cell data ``kind`` (0 contour, 1 suggestive) and point data
+        ``strength``; empty when ``iso`` is outside the data or the surface is flat.
+        ``lines.save("lines.vtp")`` writes them.
+
+    Examples
+    --------
+    >>> import numpy as np, fcvr_vtk as fc
+    >>> z, y, x = np.mgrid[-1:1:40j, -1:1:40j, -1:1:40j]
+    >>> ball = 1 - np.sqrt(x**2 + y**2 + z**2)
+    >>> lines = fc.extract_lines(ball, 0.5, fc.Camera(azimuth=30), kinds="contours")
+    >>> lines.n_lines >= 1 and set(lines.cell_data["kind"]) == {0}
+    True
     """
     unknown = set(thresholds) - {"min_angle_deg", "min_strength", "min_length"}
     if unknown:
         raise FcvrError(f"unknown threshold {', '.join(sorted(unknown))}")
-    return LineExtractor(volume, iso, threads).extract(camera, kinds, mode, **thresholds)
+    extractor = LineExtractor(volume, iso, threads, spacing=spacing)
+    return extractor.extract(camera, kinds, mode, **thresholds)

@@ -127,7 +127,20 @@ class _EdgeFilter(_ImageFilter):
 
 
 class SobelFilter(_EdgeFilter):
-    """Sobel edges (thesis §3.2.2.2): magnitude ``sqrt(Sx² + Sy²)`` above ``threshold``."""
+    """Sobel edges (thesis §3.2.2.2): magnitude ``sqrt(Sx² + Sy²)`` above ``threshold``.
+
+    Examples
+    --------
+    >>> import numpy as np, pyvista as pv
+    >>> image = pv.ImageData(dimensions=(32, 32, 1))
+    >>> image.point_data["rgb"] = np.random.default_rng(0).integers(0, 255, (32 * 32, 3), np.uint8)
+    >>> f = SobelFilter(threshold=0.5)
+    >>> f.SetInputDataObject(image)
+    >>> f.Update()
+    True
+    >>> f.GetOutputDataObject(0).GetNumberOfScalarComponents()   # an RGBA line layer
+    4
+    """
 
     _PARAMETERS = {"threshold": 0.5, "line_color": (0.0, 0.0, 0.0)}
 
@@ -136,7 +149,20 @@ class SobelFilter(_EdgeFilter):
 
 
 class DifferenceOfGaussiansFilter(_EdgeFilter):
-    """DoG edges (§3.2.2.1): ``|G_σ − G_{ratio·σ}| >= threshold``, ratio 1.6 by default."""
+    """DoG edges (§3.2.2.1): ``|G_σ − G_{ratio·σ}| >= threshold``, ratio 1.6 by default.
+
+    Examples
+    --------
+    >>> import numpy as np, pyvista as pv
+    >>> image = pv.ImageData(dimensions=(32, 32, 1))
+    >>> image.point_data["rgb"] = np.random.default_rng(0).integers(0, 255, (32 * 32, 3), np.uint8)
+    >>> f = DifferenceOfGaussiansFilter(sigma=1.0)
+    >>> f.SetInputDataObject(image)
+    >>> f.Update()
+    True
+    >>> f.GetOutputDataObject(0).GetNumberOfScalarComponents()   # an RGBA line layer
+    4
+    """
 
     _PARAMETERS = {
         "sigma": 1.0,
@@ -150,7 +176,20 @@ class DifferenceOfGaussiansFilter(_EdgeFilter):
 
 
 class CannyFilter(_EdgeFilter):
-    """Canny edges (§3.2.2.3) with full hysteresis (``hysteresis=False``: the thesis's version)."""
+    """Canny edges (§3.2.2.3) with full hysteresis (``hysteresis=False``: the thesis's version).
+
+    Examples
+    --------
+    >>> import numpy as np, pyvista as pv
+    >>> image = pv.ImageData(dimensions=(32, 32, 1))
+    >>> image.point_data["rgb"] = np.random.default_rng(0).integers(0, 255, (32 * 32, 3), np.uint8)
+    >>> f = CannyFilter(sigma=1.4, low_threshold=0.1, high_threshold=0.2)
+    >>> f.SetInputDataObject(image)
+    >>> f.Update()
+    True
+    >>> f.GetOutputDataObject(0).GetNumberOfScalarComponents()   # an RGBA line layer
+    4
+    """
 
     _PARAMETERS = {
         "sigma": 1.4,
@@ -167,7 +206,20 @@ class CannyFilter(_EdgeFilter):
 
 
 class KuwaharaFilter(_ImageFilter):
-    """Kuwahara filter (§3.2.2.4) of ``radius`` (quadrants of ``(radius+1)²`` pixels)."""
+    """Kuwahara filter (§3.2.2.4) of ``radius`` (quadrants of ``(radius+1)²`` pixels).
+
+    Examples
+    --------
+    >>> import numpy as np, pyvista as pv
+    >>> image = pv.ImageData(dimensions=(32, 32, 1))
+    >>> image.point_data["rgb"] = np.random.default_rng(0).integers(0, 255, (32 * 32, 3), np.uint8)
+    >>> f = KuwaharaFilter(radius=3)
+    >>> f.SetInputDataObject(image)
+    >>> f.Update()
+    True
+    >>> f.GetOutputDataObject(0).GetNumberOfScalarComponents()   # RGB in, RGB out
+    3
+    """
 
     _PARAMETERS = {"radius": 3}
 
@@ -176,7 +228,20 @@ class KuwaharaFilter(_ImageFilter):
 
 
 class SaturationFilter(_ImageFilter):
-    """Saturation variation (§3.2.2.5): HSV saturation times ``factor``."""
+    """Saturation variation (§3.2.2.5): HSV saturation times ``factor``.
+
+    Examples
+    --------
+    >>> import numpy as np, pyvista as pv
+    >>> image = pv.ImageData(dimensions=(32, 32, 1))
+    >>> image.point_data["rgb"] = np.random.default_rng(0).integers(0, 255, (32 * 32, 3), np.uint8)
+    >>> f = SaturationFilter(factor=0.3)
+    >>> f.SetInputDataObject(image)
+    >>> f.Update()
+    True
+    >>> f.GetOutputDataObject(0).GetNumberOfScalarComponents()   # RGB in, RGB out
+    3
+    """
 
     _PARAMETERS = {"factor": 0.3}
 

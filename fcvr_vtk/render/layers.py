@@ -142,6 +142,14 @@ class RenderResult:
         Messages for the user (isovalue outside the data, shader fallback, NaN voxels...).
     view : ViewGeometry
         The camera the image was rendered with.
+
+    Examples
+    --------
+    >>> import fcvr_vtk as fc
+    >>> r = fc.render_image(fc.load(fc.sample_path("ct-abdomen")), fc.Scene.from_preset("ct-bone"), (64, 64))
+    >>> r.focus_depth.shape, r.image().shape
+    ((64, 64), (64, 64, 3))
+    >>> r.save("bone.png")                     # doctest: +SKIP
     """
 
     rgba: np.ndarray

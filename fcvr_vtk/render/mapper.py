@@ -57,6 +57,15 @@ class FocusContextVolume:
         Add it to a renderer (``renderer.AddVolume(fcv.actor)``).
     on_change : list of callables
         Called with the dotted path after each applied scene change (e.g. to re-render).
+
+    Examples
+    --------
+    >>> import fcvr_vtk as fc
+    >>> from vtkmodules.vtkRenderingCore import vtkRenderer
+    >>> fcv = FocusContextVolume(fc.load(fc.sample_path("engine")), fc.Scene())
+    >>> renderer = vtkRenderer()
+    >>> renderer.AddVolume(fcv.actor)
+    >>> fcv.close()
     """
 
     def __init__(self, volume: Volume, scene: Scene) -> None:

@@ -19,13 +19,14 @@ from __future__ import annotations
 
 import contextlib
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .. import offscreen
 from ..scene import Scene
-from ..volume import Volume
+from ..volume_input import VolumeLike, as_volume
 from . import shader_assembly as sa
 from ..sampling import classify_rays
 from .adaptive import AdaptiveSampling
@@ -38,6 +39,9 @@ from .style_pass import StylePass
 from .upload import texture_bytes
 from .view import apply_camera
 
+if TYPE_CHECKING:
+    from vtkmodules.vtkCommonDataModel import vtkPolyData
+
 __all__ = ["OffscreenRenderer", "render_image"]
 
 
@@ -47,20 +51,40 @@ class OffscreenRenderer(SceneHolder):
     The window, the uploaded volume and the compiled shader are kept between calls: a sequence
     of :meth:`render` calls compiles once (until a feature switch changes the shader).
 
+    Parameters
+    ----------
+    volume : Volume, pyvista.ImageData or numpy.ndarray
+        The scan (see :func:`fcvr_vtk.as_volume`).
+    scene : Scene, optional
+        Observed; default ``Scene()``.
+    size : (width, height)
+        Of the image, in pixels.
+    spacing : sequence of 3 floats, optional
+        Voxel size in mm when ``volume`` is a numpy array.
+
     Examples
     --------
-    >>> scene = Scene.from_preset("ct-bone")
-    >>> with OffscreenRenderer(volume, scene, (256, 256)) as r:  # doctest: +SKIP
+    >>> import fcvr_vtk as fc
+    >>> volume = fc.load(fc.sample_path("ct-abdomen"))
+    >>> with fc.OffscreenRenderer(volume, fc.Scene.from_preset("ct-bone"), (64, 64)) as r:
     ...     first = r.render()
     ...     r.scene.focus.iso = 300.0          # a uniform: no recompilation
     ...     second = r.render()
+    >>> second.rgba.shape, second.stats["shader_builds"]
+    ((64, 64, 4), 1)
     """
 
     def __init__(
-        self, volume: Volume, scene: Scene | None = None, size: tuple[int, int] = (512, 512)
+        self,
+        volume: VolumeLike,
+        scene: Scene | None = None,
+        size: tuple[int, int] = (512, 512),
+        *,
+        spacing: Sequence[float] | None = None,
     ) -> None:
         from vtkmodules.vtkRenderingCore import vtkRenderer
 
+        volume = as_volume(volume, spacing)
         self.volume = volume
         self.size = (int(size[0]), int(size[1]))
         self.window = offscreen.render_window(self.size)
@@ -244,20 +268,53 @@ class OffscreenRenderer(SceneHolder):
 
 
 def render_image(
-    volume: Volume,
+    volume: VolumeLike,
     scene: Scene | None = None,
     size: tuple[int, int] = (512, 512),
     *,
-    lines=None,
+    lines: vtkPolyData | None = None,
     layers: bool = True,
+    spacing: Sequence[float] | None = None,
 ) -> RenderResult:
     """Render ``volume`` with ``scene`` offscreen once (see :class:`OffscreenRenderer`).
 
-    The scene's style applies (``scene.style``); ``lines`` (a ``vtkPolyData``) are drawn over the
-    image, and without them the lines ``scene.lines`` switches on are extracted for the scene's
-    camera (:func:`~fcvr_vtk.render.scene_lines.scene_lines`).
+    Parameters
+    ----------
+    volume : Volume, pyvista.ImageData or numpy.ndarray
+        The scan (see :func:`fcvr_vtk.as_volume`).
+    scene : Scene, optional
+        Default ``Scene()``. Its style applies (``scene.style``).
+    size : (width, height)
+        Of the image, in pixels.
+    lines : vtkPolyData or pyvista.PolyData, optional
+        Drawn over the image, hidden behind the focus. Without them the lines ``scene.lines``
+        switches on are extracted for the scene's camera.
+    layers : bool
+        Also render the focus layers (``focus_diffuse``, ``focus_depth``, ``focus_light``,
+        ``lines_rgba``): about one more pass.
+    spacing : sequence of 3 floats, optional
+        Voxel size in mm when ``volume`` is a numpy array.
+
+    Returns
+    -------
+    RenderResult
+        ``rgba`` (H, W, 4) uint8 premultiplied over transparent black, the layers, ``stats``,
+        ``warnings``; ``result.save("x.png")`` writes it.
+
+    Notes
+    -----
     For several renders keep an :class:`OffscreenRenderer`: this function compiles every time.
+
+    Examples
+    --------
+    >>> import numpy as np, fcvr_vtk as fc
+    >>> z, y, x = np.mgrid[-1:1:48j, -1:1:48j, -1:1:48j]
+    >>> ball = (1000 * (1 - np.sqrt(x**2 + y**2 + z**2))).astype(np.int16)
+    >>> result = fc.render_image(ball, fc.Scene(), (64, 64), spacing=(2, 2, 2))
+    >>> result.rgba.shape, bool(result.focus_mask.any())
+    ((64, 64, 4), True)
     """
+    volume = as_volume(volume, spacing)
     with OffscreenRenderer(volume, scene, size) as renderer:
         renderer.set_lines(lines if lines is not None else scene_lines(volume, renderer.scene))
         return renderer.render(layers=layers)

@@ -1,21 +1,34 @@
-"""The object-space lines a scene asks for (``scene.lines``), extracted for its camera."""
+"""The object-space lines a scene asks for (``scene.lines``), extracted for its camera.
+
+:func:`scene_lines` extracts them once, for ``scene.camera`` (offscreen renders);
+:class:`CameraLines` keeps them in step with a live camera (a pyvista plotter the user turns),
+re-extracting only when the camera or a line input changed and keeping the view-independent
+stage for the isovalue.
+"""
 
 from __future__ import annotations
 
 from ..scene import Scene
 from ..volume import Volume
 
-__all__ = ["scene_lines"]
+__all__ = ["scene_lines", "line_kinds", "CameraLines"]
+
+
+def line_kinds(scene: Scene) -> list[str]:
+    """The line kinds ``scene.lines`` switches on (none while the focus is off)."""
+    if not scene.focus.enabled:
+        return []
+    return [
+        k
+        for k, on in (("contours", scene.lines.contours), ("suggestive", scene.lines.suggestive))
+        if on
+    ]
 
 
 def scene_lines(volume: Volume, scene: Scene):
     """Contours / suggestive contours of the focus isovalue as ``scene.lines`` switches them on,
     for ``scene.camera`` (every line: mode "full"), or None when it asks for none."""
-    kinds = [
-        k
-        for k, on in (("contours", scene.lines.contours), ("suggestive", scene.lines.suggestive))
-        if on
-    ]
+    kinds = line_kinds(scene)
     if not kinds:
         return None
     from ..lines import extract_lines
@@ -29,3 +42,46 @@ def scene_lines(volume: Volume, scene: Scene):
         min_angle_deg=scene.lines.min_angle_deg,
         min_strength=scene.lines.min_strength,
     )
+
+
+class CameraLines:
+    """The lines ``scene.lines`` asks for, for whatever a ``vtkCamera`` currently shows.
+
+    :meth:`update` is cheap when nothing changed (a comparison of the camera and the line
+    inputs); otherwise it extracts (mode ``full`` unless ``scene.lines.mode`` pins
+    ``interactive``) and returns the new lines.
+    """
+
+    def __init__(self, volume: Volume) -> None:
+        self.volume = volume
+        self._extractor = None
+        self._key: tuple | None = None
+        self.lines = None
+
+    def update(self, scene: Scene, camera) -> bool:
+        """Bring :attr:`lines` up to date for ``scene`` seen by ``camera``; True if they changed."""
+        kinds = line_kinds(scene)
+        if not kinds:
+            changed = self.lines is not None
+            self._key, self.lines = None, None
+            return changed
+        lines = scene.lines
+        key = (
+            scene.focus.iso, tuple(kinds), lines.mode, lines.min_angle_deg, lines.min_strength,
+            camera.GetPosition(), camera.GetFocalPoint(), bool(camera.GetParallelProjection()),
+        )  # fmt: skip
+        if key == self._key:
+            return False
+        from ..lines import LineExtractor
+
+        if self._extractor is None or self._extractor.iso != float(scene.focus.iso):
+            self._extractor = LineExtractor(self.volume, scene.focus.iso)
+        self.lines = self._extractor.extract(
+            camera,
+            kinds,
+            mode="interactive" if lines.mode == "interactive" else "full",
+            min_angle_deg=lines.min_angle_deg,
+            min_strength=lines.min_strength,
+        )
+        self._key = key
+        return True
