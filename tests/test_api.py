@@ -10,6 +10,7 @@ import json
 import subprocess
 import sys
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -46,6 +47,12 @@ def test_every_public_function_has_type_hints():
         # a camera may be any of four types (duck-typed: see lines.view.eye_of)
         unhinted = [p.name for p in unhinted if p.name != "camera"]
         assert not unhinted, f"{name}: parameters without a type hint: {unhinted}"
+
+
+def test_api_page_lists_every_public_name():
+    page = (Path(__file__).resolve().parents[1] / "docs" / "api.md").read_text(encoding="utf-8")
+    headings = {line.split("`")[1].split("(")[0] for line in page.splitlines() if line.startswith("### `")}
+    assert set(fc.__all__) - {"__version__"} <= headings, "run python docs/api_page.py"
 
 
 @pytest.mark.render

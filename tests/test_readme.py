@@ -20,8 +20,9 @@ def test_library_example_runs(tmp_path, monkeypatch):
     namespace: dict = {}
     exec(compile(code, str(README), "exec"), namespace)  # noqa: S102 (our own README)
     assert (tmp_path / "bone.png").stat().st_size > 10_000
-    assert namespace["result"].rgba.shape == (512, 512, 4)
-    assert namespace["lines"].n_points > 100
+    handle = namespace["handle"]
+    assert handle.scene.focus.iso == 400 and handle.layers.style.active
+    assert handle.lines is not None and handle.lines.n_points > 100  # the style's silhouettes
     image = namespace["plotter"].screenshot(return_img=True)
     assert np.asarray(image).std() > 10
     namespace["plotter"].close()
