@@ -76,7 +76,7 @@ __all__ = [
     "LINE_ORDERS",
 ]
 
-SCENE_VERSION = 3
+SCENE_VERSION = 4
 #: most points of one transfer function (colour, opacity, gradient opacity)
 MAX_POINTS = 4096
 #: largest scene file read (a scene with every list at MAX_POINTS fits well within it)
@@ -462,6 +462,11 @@ class Lines(_Section):
         Voxels by which a line may lie behind the focus surface and still show. On top of it the
         renderer adds the depth the surface spans across ``width`` pixels (a slope-scaled offset),
         so silhouettes drawn on the surface, where it is seen edge-on, are not hidden by it.
+    antialias : bool
+        Anti-alias the line layer (FXAA over the frame the lines are drawn in; on by default).
+    fade : bool
+        Fade suggestive contours in with their strength, from transparent at ``min_strength``
+        to opaque at twice it (DeCarlo et al. 2003); off by default.
 
     Examples
     --------
@@ -480,6 +485,8 @@ class Lines(_Section):
     min_angle_deg: float = dataclasses.field(default=5.0, metadata=_check(_number(0.0, 90.0)))
     min_strength: float = dataclasses.field(default=2.0, metadata=_check(_number(0.0)))
     depth_tolerance: float = dataclasses.field(default=1.0, metadata=_check(_number(0.0, 16.0)))
+    antialias: bool = dataclasses.field(default=True, metadata=_check(_flag))
+    fade: bool = dataclasses.field(default=False, metadata=_check(_flag))
 
 
 def _dilation(path: str, value: Any) -> int:
@@ -797,16 +804,18 @@ def _light_to_lighting(data: dict[str, Any]) -> dict[str, Any]:
     return data
 
 
-def _no_style(data: dict[str, Any]) -> dict[str, Any]:
-    """Version 2 -> 3: the ``style`` section was added; a scene without one has the defaults
-    ("No style"), so the dict is unchanged."""
+def _unchanged(data: dict[str, Any]) -> dict[str, Any]:
+    """Versions 2 -> 3 (the ``style`` section was added) and 3 -> 4 (``lines.antialias`` and
+    ``lines.fade`` were added): a scene without them has their defaults ("No style";
+    anti-aliased lines, no fade), so the dict is unchanged."""
     return data
 
 
 #: version v -> the function that turns a version-v scene dict into a version v + 1 one
 _MIGRATIONS: dict[int, Callable[[dict[str, Any]], dict[str, Any]]] = {
     1: _light_to_lighting,
-    2: _no_style,
+    2: _unchanged,
+    3: _unchanged,
 }
 
 

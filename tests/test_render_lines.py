@@ -93,6 +93,7 @@ def test_lines_behind_the_focus_stay_hidden_behind_a_saturating_context() -> Non
     shown in front of it, never covered by the context (blending focus -> context -> lines)."""
     scene = sphere_scene(step=0.5)
     scene.lines.color, scene.lines.width = (1.0, 0.0, 0.0), 2.0
+    scene.lines.antialias = False  # counts pure red pixels: FXAA would grade the lines' edges
     with OffscreenRenderer(sphere_distance(48, RADIUS), scene, SIZE) as r:
         counts = {}
         for shell in (False, True):

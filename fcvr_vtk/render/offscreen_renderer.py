@@ -7,7 +7,8 @@ what a pass writes):
 2. on request, the focus-only pass: no context samples, the hit written with its diffuse colour,
    the share of the light its shadow ray lets through and its exact depth (colour buffer ->
    ``focus_diffuse`` and, from its alpha, ``focus_light``; depth buffer -> ``focus_depth``);
-3. with lines set, a depth-only pass of the focus plus the line layer (-> ``lines_rgba``).
+3. with lines set, a depth-only pass of the focus plus the line layer, not anti-aliased
+   (-> ``lines_rgba``).
 
 A one-pass design would need a third render target that VTK's mapper does not offer in its
 window path. Pass 2 skips the context but still marches every ray to its first focus crossing
@@ -208,7 +209,8 @@ class OffscreenRenderer(SceneHolder):
                     if had_lines:
                         self.overlay.actor.SetVisibility(True)
                         fcv.layer_mode = sa.LAYER_DEPTH_ONLY
-                        self._draw()
+                        with self.overlay.aliased():
+                            self._draw()
                         lines = read_rgba(self.window)
             layers_s = time.perf_counter() - t0
         stats = {
