@@ -9,24 +9,32 @@ draws its frame for it — the follower observes the scene first (:meth:`attach`
 renderer's handle is made) and hands over the new lines without a render of its own — so the
 slider's hot path draws one frame per change, lines or not.
 
-The view-independent stage (isosurface and its derivatives, 0.2–0.7 s for a 256³ scan) depends
-only on the isovalue. It is built on a worker thread — numpy and VTK release the GIL, so the
-window stays responsive while an isovalue slider is dragged — and only for the latest
-isovalue asked for; per-view extraction (tens of ms) runs on the GUI thread. The compiled
+The view-independent stage (isosurface and its derivatives, 0.2–0.7 s for a 256³ scan, 2–3 s
+for a full-size CT) depends only on the isovalue. It is built on a worker thread — numpy and VTK
+release the GIL, so the window stays responsive while an isovalue slider is dragged — and only
+for the latest isovalue asked for. Per-view extraction runs on the GUI thread where it takes
+tens of ms (surfaces up to :data:`WORKER_FACES` faces), keeping the one-frame-per-change hot
+path above; on larger surfaces (a full-size CT: 0.2–0.3 s of CPU for a full-mode view) it runs
+on a view worker instead (the kernels release the GIL), for the latest camera asked for, and
+the lines are drawn when they arrive, so the GUI thread is never held up by them. The compiled
 kernels are compiled (or loaded from numba's on-disk cache) on a worker at start-up, and the
-builder waits for that, so the GUI thread never runs the compiler.
+builders wait for that, so the GUI thread never runs the compiler.
 """
 
 from __future__ import annotations
 
 import threading
 
+import numpy as np
 from PySide6 import QtCore
 
+from fcvr_vtk.camera import Camera, ViewGeometry
 from fcvr_vtk.lines import LineExtractor
 from fcvr_vtk.lines.warmup import warm_up
 
 INTERACTIVE_INTERVAL_MS = 60
+#: surfaces with more faces than this have their per-view extractions on the view worker
+WORKER_FACES = 1_000_000
 #: scene paths whose change can change the lines (colour and width only restyle them)
 _WHOLE_SECTIONS = ("", "lines", "focus", "camera")
 _LINE_INPUTS = (
@@ -39,6 +47,7 @@ class LineFollower(QtCore.QObject):
     """Extracts lines for the view's camera and hands them to the renderer's line overlay."""
 
     _built = QtCore.Signal(object)  # a LineExtractor whose surface is ready (from the worker)
+    _viewed = QtCore.Signal(object, object)  # (extractor, lines) from the view worker
 
     def __init__(self, view, volume, scene, parent=None) -> None:
         """Observes ``scene`` from now on; make it before the renderer's handle (see above)."""
@@ -49,6 +58,9 @@ class LineFollower(QtCore.QObject):
         self._extractor: LineExtractor | None = None
         self._building: threading.Thread | None = None
         self._built.connect(self._on_built)
+        self._viewing: threading.Thread | None = None
+        self._pending: dict | None = None  # the latest view asked for while one is extracted
+        self._viewed.connect(self._on_viewed)
         self._moving = False
         self._timer = QtCore.QTimer(self, singleShot=True, interval=INTERACTIVE_INTERVAL_MS)
         self._timer.timeout.connect(self._refresh_moving)
@@ -92,24 +104,49 @@ class LineFollower(QtCore.QObject):
             return
         lines = self.scene.lines
         mode = {"auto": "interactive" if moving else "full"}.get(lines.mode, lines.mode)
-        self._show(
-            self._extractor.extract(
-                camera if camera is not None else self.view.renderer.GetActiveCamera(),
-                kinds=kinds,
-                mode=mode,
-                min_angle_deg=lines.min_angle_deg,
-                min_strength=lines.min_strength,
-            ),
-            render,
-        )
+        request = {
+            "camera": camera if camera is not None else self.view.renderer.GetActiveCamera(),
+            "kinds": kinds,
+            "mode": mode,
+            "min_angle_deg": lines.min_angle_deg,
+            "min_strength": lines.min_strength,
+        }
+        if len(self._extractor.surface.faces) <= WORKER_FACES:
+            self._show(self._extractor.extract(**request), render)
+            return
+        request["camera"] = _snapshot(request["camera"])  # a vtkCamera stays on this thread
+        self._pending = request
+        if self._viewing is None:
+            self._view()
 
     def close(self) -> None:
         self._timer.stop()
         self._unobserve()
         for tag in self._tags:
             self._style.RemoveObserver(tag)
-        if self._building is not None:
-            self._building.join()
+        self._pending = None
+        for worker in (self._building, self._viewing):
+            if worker is not None:
+                worker.join()
+
+    # -- per-view extraction of large surfaces on the view worker ---------------------------
+    def _view(self) -> None:
+        request, self._pending = self._pending, None
+        extractor = self._extractor
+
+        def work() -> None:
+            self._viewed.emit(extractor, extractor.extract(**request))
+
+        self._viewing = threading.Thread(target=work, name="fcvr-line-view", daemon=True)
+        self._viewing.start()
+
+    def _on_viewed(self, extractor: LineExtractor, polydata) -> None:
+        self._viewing = None
+        if extractor is self._extractor and self.handle is not None and self.kinds():
+            # while the mouse drags, the interactor's next frame shows them
+            self._show(polydata, render=not self._moving)
+        if self._pending is not None and extractor is self._extractor:
+            self._view()
 
     # -- the view-independent stage on a worker thread -----------------------------------
     def _build(self) -> None:
@@ -128,6 +165,7 @@ class LineFollower(QtCore.QObject):
     def _on_built(self, extractor: LineExtractor) -> None:
         self._building = None
         self._extractor = extractor
+        self._pending = None  # asked of the previous surface
         self.refresh(moving=self._moving)
 
     # -- camera and scene events ------------------------------------------------------------
@@ -162,3 +200,19 @@ class LineFollower(QtCore.QObject):
         self._timer.stop()
         if self.kinds():
             self.refresh()
+
+
+def _snapshot(camera):
+    """The view of ``camera`` as a value the view worker can read while the GUI thread moves
+    the camera: a ``vtkCamera`` as a :class:`~fcvr_vtk.camera.ViewGeometry`, a scene camera as a
+    :class:`~fcvr_vtk.camera.Camera` (framed on the volume by the extractor)."""
+    if hasattr(camera, "GetPosition"):
+        return ViewGeometry(
+            position=np.asarray(camera.GetPosition(), float),
+            focal_point=np.asarray(camera.GetFocalPoint(), float),
+            view_up=np.asarray(camera.GetViewUp(), float),
+            view_angle=float(camera.GetViewAngle()),
+            parallel_scale=float(camera.GetParallelScale()),
+            parallel=bool(camera.GetParallelProjection()),
+        )
+    return Camera(camera.azimuth, camera.elevation, camera.zoom, camera.parallel)

@@ -225,6 +225,19 @@ def test_light_angles_invert_light_direction():
         assert np.allclose(light_angles(light_direction(left, above)), (left, above))
 
 
+def _drag_camera(window, qtbot, steps: int):
+    """A mouse drag turning the view's camera 3° per step, the throttled line refresh firing
+    in between; returns the camera."""
+    camera, style = window.view.renderer.GetActiveCamera(), window.lines._style
+    style.InvokeEvent("StartInteractionEvent")
+    for _ in range(steps):
+        camera.Azimuth(3)
+        style.InvokeEvent("InteractionEvent")
+        qtbot.wait(80)
+    style.InvokeEvent("EndInteractionEvent")
+    return camera
+
+
 def test_following_the_camera_with_lines_keeps_the_gui_thread_free(window, qtbot):
     """While the camera moves, the only line work on the GUI thread is one interactive-mode
     extraction per throttled refresh (the view-independent stage runs on a worker, the kernels
@@ -250,17 +263,50 @@ def test_following_the_camera_with_lines_keeps_the_gui_thread_free(window, qtbot
         return out
 
     extractor.extract = timed
-    camera, style = window.view.renderer.GetActiveCamera(), window.lines._style
-    style.InvokeEvent("StartInteractionEvent")
-    for _ in range(6):
-        camera.Azimuth(3)
-        style.InvokeEvent("InteractionEvent")
-        qtbot.wait(80)  # the throttled refresh fires in between
-    style.InvokeEvent("EndInteractionEvent")
+    _drag_camera(window, qtbot, 6)
     moving = [cpu for cpu, mode in spent if mode == "interactive"]
     assert len(moving) >= 3, "the lines did not follow the moving camera"
     assert max(moving) < 0.1
     assert spent[-1][1] == "full" and spent[-1][0] < 0.1  # the still frame's full extraction
+
+
+def test_lines_of_a_large_surface_are_extracted_off_the_gui_thread(window, qtbot, monkeypatch):
+    """On a full-size CT a full-mode view costs 0.2–0.3 s of CPU (BENCHMARKS.md), more than the
+    GUI thread may stall: surfaces above WORKER_FACES faces are extracted on the view worker,
+    for the latest camera, and drawn when they arrive. Stand-in: the embedded abdomen CT with
+    the threshold at 0 (a test may not load the 144 MB chest CT). Asserted: no extraction runs
+    on the GUI thread while the camera moves or after it stops, and the lines shown at rest are
+    those of the last camera."""
+    import threading
+
+    from fcvr_app import line_follow
+
+    monkeypatch.setattr(line_follow, "WORKER_FACES", 0)
+    window.scene.focus.iso = 220.0
+    window.scene.lines.contours = True
+    qtbot.waitUntil(
+        lambda: window.lines.current is not None and not window.lines.busy, timeout=60_000
+    )
+    extractor = window.lines._extractor
+    threads, original = [], extractor.extract
+
+    def recorded(*args, **kwargs):
+        threads.append((threading.current_thread() is threading.main_thread(), kwargs["mode"]))
+        return original(*args, **kwargs)
+
+    extractor.extract = recorded
+    camera = _drag_camera(window, qtbot, 4)
+    before = window.lines.current
+    qtbot.waitUntil(
+        lambda: window.lines._viewing is None and window.lines.current is not before,
+        timeout=30_000,
+    )
+    assert threads and not any(on_gui for on_gui, _ in threads)
+    assert threads[-1][1] == "full"
+    fresh = original(camera, kinds=("contours",))
+    shown = window.lines.current
+    assert shown.n_points == fresh.n_points > 100
+    assert np.array_equal(np.asarray(shown.points), np.asarray(fresh.points))
 
 
 def test_the_style_chooser_styles_the_view(window):

@@ -50,6 +50,7 @@ PATH_STEPS_DEG = (2.0, 5.0, 10.0)
 GOAL_VIEW_MS = 50.0
 GOAL_VIEW_SMALL_MS = 15.0
 GOAL_VI_S = 2.0
+GOAL_FIRST_LINES_S = 3.0
 GOAL_SCALING = 1.7
 GOAL_MEMORY = "4 × volume + 300 MB"
 THRESHOLDS = (MIN_ANGLE_DEG, MIN_STRENGTH)
@@ -99,9 +100,11 @@ def _view_ms(
 def _stages(data) -> Table:
     rows = []
     for name, volume, iso, path in data:
+        t0 = time.perf_counter()
         ex = LineExtractor(volume, iso)
         surface = ex.surface
         lines = ex.extract(_path(STEP_DEG)[0])
+        first_lines_s = time.perf_counter() - t0
         kinds = np.asarray(lines.cell_data["kind"])
         both, visited = _view_ms(ex, KINDS)
         row = {
@@ -110,6 +113,7 @@ def _stages(data) -> Table:
             "iso": iso,
             "faces": len(surface.faces),
             "view-indep. s": surface.seconds,
+            "iso → first lines s": first_lines_s,
             "contours ms": _view_ms(ex, ("contours",))[0],
             "suggestive ms": _view_ms(ex, ("suggestive",))[0],
             "both ms": both,
@@ -133,7 +137,10 @@ def _stages(data) -> Table:
             f"Median over {VIEWS} views {STEP_DEG:g}° apart (elevation 20°). Goals (issue 12): "
             f"both kinds full ≤ {GOAL_VIEW_MS:g} ms per view on the ~4 M-face CT surface and "
             f"≤ {GOAL_VIEW_SMALL_MS:g} ms on ~0.6 M faces; view-independent ≤ {GOAL_VI_S:g} s on "
-            f"the full-size CT; peak memory ≤ {GOAL_MEMORY}. Faces visited: the faces of the "
+            f"the full-size CT, and an isovalue change to the first lines ≤ {GOAL_FIRST_LINES_S:g} s "
+            "(iso → first lines: the view-independent stage and the first full-mode view, as the "
+            "window runs them on its workers, frame not included); "
+            f"peak memory ≤ {GOAL_MEMORY}. Faces visited: the faces of the "
             "tiles the face-cluster hierarchy (normal cones of blocks, then of their tiles) "
             "cannot rule out, per kind, as a share of all faces. Peak MB: the peak resident "
             "memory of both stages and one view in a fresh process (VmHWM), beyond the loaded "
@@ -362,6 +369,7 @@ def run(quick: bool = False) -> SuiteResult:
     import os
 
     load_before = os.getloadavg()
+    started = time.perf_counter()
     compile_table = _compile_table()
     data = _datasets(quick)
     warm_up()
@@ -379,14 +387,17 @@ def run(quick: bool = False) -> SuiteResult:
     full = [r for r in stages.rows if r["dataset"] == FULL_CT]
     summary = (
         f"Full-size chest CT ({full[0]['faces'] / 1e6:.2f} M faces): view-independent "
-        f"{full[0]['view-indep. s']:.2f} s, per view (both kinds, full) {full[0]['both ms']:.0f} ms, "
+        f"{full[0]['view-indep. s']:.2f} s, isovalue change to first lines "
+        f"{full[0]['iso → first lines s']:.2f} s, per view (both kinds, full) "
+        f"{full[0]['both ms']:.0f} ms, "
         f"{full[0]['faces visited %']:.0f} % of the faces visited"
         if full
         else "Quick run (no full-size CT)"
     )
     summary += (
         f". Machine load (1-min average, other users included) {load_before[0]:.1f} at the start,"
-        f" {load_after[0]:.1f} at the end, on {os.cpu_count()} CPUs"
+        f" {load_after[0]:.1f} at the end, on {os.cpu_count()} CPUs; the run took "
+        f"{(time.perf_counter() - started) / 60:.1f} min"
     )
     tables = [stages, scaling, compile_table, interactive, reference]
     return SuiteResult("lines", summary, tables, [plot])
