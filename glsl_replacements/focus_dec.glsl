@@ -14,8 +14,6 @@ float fc_facing = 1.0;         // |N.V| at the hit
 float fc_pixelMM = 0.0;        // size of a pixel at the hit's depth, in mm
 mat4 fc_texToView;             // texture coordinates -> eye, set per ray
 vec4 fc_raw = vec4(0.0);       // the current sample, as fetched from the volume texture
-vec4 fc_held = vec4(0.0);      // the saturated context, set aside while the focus is sought
-bool fc_holding = false;       // fc_held holds the ray's colour (see focus_saturation.glsl)
 
 float fc_value(vec3 p)
 {

@@ -1,12 +1,9 @@
     // Focus: refine and shade the hit outside the sample loop, then end the ray or resume it.
-    if (fc_holding)
+    // A crossing between the last sample and the end of the ray, unless the ray ended where its
+    // context saturated (VTK's early termination: the focus behind it is hidden).
+    if (fc_seeking && !fc_hit && g_fragColor.a <= g_opacityThreshold)
     {
-      g_fragColor = fc_held;  // the context that saturated while the focus was sought
-      fc_holding = false;
-    }
-    if (fc_seeking && !fc_hit)
-    {
-      fc_hit = fc_crossingAtEnd();  // between the last sample and the end of the ray
+      fc_hit = fc_crossingAtEnd();
     }
     if (!fc_hit)
     {

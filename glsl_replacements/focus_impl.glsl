@@ -16,6 +16,5 @@
       fc_belowPos = g_dataPos;
       fc_belowValue = fc_v;
     }
-    // the focus-only layer passes draw no context (the context-front pass, 3, does), nor does a
-    // ray whose context saturated while seeking
-    g_skip = g_skip || (fc_layerMode != 0 && fc_layerMode != 3) || fc_holding;
+    // the focus-only layer passes draw no context (the context-front pass, 3, does)
+    g_skip = g_skip || (fc_layerMode != 0 && fc_layerMode != 3);

@@ -85,8 +85,10 @@ def test_every_style_renders_the_ct_head(shared_data):
             renderer.set_lines(lines_cache[kinds])
             images[name] = renderer.render(layers=False).image((1.0, 1.0, 1.0))
         builds = renderer.focus_context.shader_builds
-    # phong, tone, cel, ridges, volumetric contours: image-space styles switch no shader code
-    assert builds <= 5
+    # phong, tone, cel, ridges, volumetric contours switch shader code, and so does the seek
+    # through a saturated context, on while lines are drawn (three switches in the catalogue's
+    # order); image-space filters switch none
+    assert builds <= 5 + 3
     plain = images["No style"]
     drawn = np.any(plain < 240, axis=-1).mean()
     assert 0.1 < drawn < 0.9, "the unstyled head is not in view"

@@ -70,13 +70,19 @@ def test_uniform_change_does_not_rebuild_the_shader(renderer) -> None:
 
 
 def test_context_opacity_scale_and_desaturation_are_uniforms(renderer, volume) -> None:
+    """Leaving the identity (scale 1, desaturation 0) compiles their code in once; every
+    further value is a uniform."""
     renderer.scene.focus.enabled = False
     renderer.render(layers=False)
     builds = renderer.focus_context.shader_builds
-    renderer.scene.context.opacity_scale = 3.0
+    renderer.scene.context.opacity_scale = 2.0
+    renderer.scene.context.desaturation = 0.3
+    renderer.render(layers=False)
+    assert renderer.focus_context.shader_builds == builds + 1
+    renderer.scene.context.opacity_scale = 3.0  # a slider drag
     renderer.scene.context.desaturation = 0.7
     ours = renderer.render(layers=False).rgba.astype(float)
-    assert renderer.focus_context.shader_builds == builds
+    assert renderer.focus_context.shader_builds == builds + 1
     ref = plain_composite(volume, renderer.scene).astype(float)  # VTK, adjustments baked in
     renderer.scene.update_from(sphere_scene(step=0.5))
     assert ref[..., 3].max() > 60
@@ -145,11 +151,20 @@ def test_plotter_handle_rerenders_after_a_scene_change(volume) -> None:
 
 
 def test_the_shader_fetches_each_sample_once(renderer) -> None:
-    """The post replacement found VTK's sample fetch: the loop reads the shared fc_raw."""
+    """The post replacements found VTK's sample fetch (the loop reads the shared fc_raw) and,
+    off their identity, its opacity and colour lines; at the identity their code is absent."""
     source = fragment_source(renderer)
     assert "scalar = fc_raw;" in source
-    assert "fc_contextOpacityScale) : 0.0);" in source and "fc_contextColor(computeColor(" in source
     assert source.count("texture3D(in_volume[0], g_dataPos)") == 1  # ours, before the test
+    assert "fc_contextOpacityScale)" not in source  # declared (a custom uniform), unused
+    assert "fc_contextColor(" not in source
+    renderer.scene.context.opacity_scale = 2.0
+    renderer.scene.context.desaturation = 0.5
+    try:
+        source = fragment_source(renderer)
+    finally:
+        renderer.scene.update_from(sphere_scene(step=0.5))
+    assert "fc_contextOpacityScale) : 0.0;" in source and "fc_contextColor(computeColor(" in source
 
 
 def test_plotter_falls_back_when_the_shader_fails(volume, monkeypatch) -> None:
@@ -194,3 +209,22 @@ def test_camera_moves_do_not_rebuild_the_shader(renderer, volume) -> None:
         plotter.render()
     assert handle.focus_context.shader_builds == builds
     plotter.close()
+
+
+def test_the_seek_through_a_saturated_context_is_compiled_only_for_lines(volume) -> None:
+    """Rays seek the focus behind a saturated context only while lines are drawn (their depth
+    test needs the focus there); the image is the same either way."""
+    scene = sphere_scene(step=0.5)
+    scene.context.opacity_points = ((-30.0, 0.0), (-7.0, 0.0), (-6.0, 1.0), (-2.0, 1.0), (-1.0, 0.0))
+    with OffscreenRenderer(volume, scene, SIZE) as r:
+        without = r.render(layers=False).rgba.astype(int)
+        assert "fc_holding" not in fragment_source(r)
+        r.focus_context.overlay_lines = True
+        assert "fc_holding" in fragment_source(r)
+        builds = r.focus_context.shader_builds
+        with_seek = r.render(layers=False).rgba.astype(int)
+        r.focus_context.overlay_lines = True  # unchanged: no rebuild
+        r.render(layers=False)
+        assert r.focus_context.shader_builds == builds
+    assert (without[..., 3] == 255).mean() > 0.15  # the shell saturates
+    assert np.abs(without - with_seek).max() <= 1

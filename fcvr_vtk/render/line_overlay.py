@@ -12,7 +12,8 @@ covers them) and depth-tested against the focus surface (hidden where it is in f
 The blending order is focus -> context -> lines: a line's visibility depends on the focus alone,
 never on the context. Where the context saturates before the focus (VTK's early ray termination
 would end the ray there, leaving no focus depth) the ray keeps seeking the focus without
-compositing (``focus_saturation.glsl``), so a line behind the focus stays hidden and one in front
+compositing (``focus_saturation.glsl``, in the shader while lines are drawn:
+``FocusContextVolume.overlay_lines``), so a line behind the focus stays hidden and one in front
 of it shows over the opaque context, exactly as where the context is clear.
 
 Lines that look drawn: the line layer is anti-aliased with FXAA (VTK's, run by the line

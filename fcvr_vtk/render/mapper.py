@@ -5,13 +5,15 @@ replacements for one :class:`~fcvr_vtk.volume.Volume` and one :class:`~fcvr_vtk.
 It observes the scene and applies each change the cheapest way:
 
 - focus colours, isovalue, opacity, Phong/tone/cel parameters, refinement steps and tolerance,
-  context opacity scale and desaturation: uniforms only;
+  context opacity scale and desaturation: uniforms only (the scale's and the desaturation's
+  code is compiled in when they leave 1 and 0, and out when they return: one rebuild each);
 - the light, shadow and ambient-occlusion parameters: uniforms only;
 - focus on/off, shading model, gradient estimator, refinement method, shadows and ambient
   occlusion on/off, ridge/valley lines and volumetric contours on/off: new replacements (a
   shader rebuild);
 - context transfer-function points: new transfer functions (VTK rebuilds the shader);
 - sampling step / jitter: mapper settings (VTK rebuilds the shader);
+- lines drawn over the image (:attr:`overlay_lines`) on or off: a shader rebuild;
 - time-critical and adaptive sampling: the per-ray step code is in the shader while a
   time-critical keeper is attached (:attr:`step_control`) or adaptive sampling is on; the
   frame's step (:attr:`step_scale`) and the adaptive parameters are uniforms.
@@ -117,6 +119,7 @@ class FocusContextVolume:
         self._renders = 0
         self._shader_updates = 0
         self._step_control = False
+        self._overlay_lines = False
         self._step_scale = 1.0
         self.adaptive_view = 0
         self.importance_unit = 0
@@ -151,9 +154,13 @@ class FocusContextVolume:
     def sync(self) -> None:
         """Bring the VTK objects up to date with the scene, touching only what differs."""
         scene = self.scene
+        lines = self._overlay_lines or scene.lines.contours or scene.lines.suggestive
         features = sa.ShaderFeatures(
             context=not self.fallback,
+            opacity_scale=scene.context.opacity_scale != 1.0,
+            desaturation=scene.context.desaturation != 0.0,
             focus=scene.focus.enabled and not self.fallback,
+            seek_through_context=lines,
             shading=scene.focus.shading,
             gradient=scene.focus.gradient,
             refinement=scene.focus.refinement,
@@ -241,6 +248,21 @@ class FocusContextVolume:
     def step_control(self, on: bool) -> None:
         self._step_control = bool(on)
         self.sync()
+
+    @property
+    def overlay_lines(self) -> bool:
+        """Lines are drawn over the image (set by the line overlay's owner). While they are, or
+        while the scene's ``lines`` section turns a kind on, rays keep seeking the focus after
+        their context saturated, so that the depth buffer the lines are tested against holds the
+        focus wherever it lies; otherwise a ray ends where its context saturates, as in VTK.
+        A feature switch: a change that switches the seek rebuilds the shader."""
+        return self._overlay_lines
+
+    @overlay_lines.setter
+    def overlay_lines(self, on: bool) -> None:
+        if bool(on) != self._overlay_lines:
+            self._overlay_lines = bool(on)
+            self.sync()
 
     @property
     def step_scale(self) -> float:

@@ -114,6 +114,7 @@ class OffscreenRenderer(SceneHolder):
     def set_lines(self, polydata) -> None:
         """Lines to draw over the image (``vtkPolyData``/``pyvista.PolyData``), None for none."""
         self.overlay.set_lines(polydata)
+        self.focus_context.overlay_lines = self.overlay.has_lines
 
     # -- rendering --------------------------------------------------------------------------
     def _draw(self) -> float:

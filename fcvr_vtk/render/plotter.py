@@ -155,6 +155,7 @@ class FocusContextHandle(SceneHolder):
         """
         self.follow_lines = False
         self.overlay.set_lines(polydata)
+        self.focus_context.overlay_lines = self.overlay.has_lines
         if render:
             self.plotter.render()
 

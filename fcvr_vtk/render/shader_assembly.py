@@ -10,10 +10,14 @@ own substitutions) and keep the tag text, so VTK's default code for the tag is s
 — before our code (``position="after"``) or after it (``"before"``). One ``"post"`` replacement
 edits VTK's generated sample fetch so that the sample loop fetches each sample once (the focus
 test and VTK's compositing share it; measured 1.2-1.3x -> 0.95-1.0x of plain composite); two
-more apply the context opacity scale and desaturation to VTK's per-sample opacity and colour.
-Should a VTK version word those lines differently, the shared fetch silently does not apply (the
-shader stays correct, only slower) and the context edits would be lost: ``tests/
-test_render_basic.py`` checks the generated source for all three.
+more apply the context opacity scale and desaturation to VTK's per-sample opacity and colour,
+each only while it is not the identity (scale 1, desaturation 0): the per-sample ``pow`` of the
+scale, even behind a uniform test, cost 1.26-1.33x of plain composite where the scale was 1
+(llvmpipe evaluates both sides of the test). Moving a slider off the identity compiles the
+edit in once; further moves are uniforms. Should a VTK version word those lines differently,
+the shared fetch silently does not apply (the shader stays correct, only slower) and the
+context edits would be lost: ``tests/test_render_basic.py`` checks the generated source for all
+three.
 """
 
 from __future__ import annotations
@@ -45,8 +49,12 @@ class ShaderFeatures:
     its hit refined by ``refinement`` (``refine_<method>_dec.glsl``). ``step_control`` adds the
     per-ray step (``fc_stepScale``, for time-critical sampling) with the context opacity
     corrected for it; ``adaptive`` (which needs ``step_control``) adds image-space adaptive
-    sampling with its correction and diagnostics.
-    its hit refined by ``refinement`` (``refine_<method>_dec.glsl``); ``shadows`` its shadow ray
+    sampling with its correction and diagnostics. ``opacity_scale`` and ``desaturation`` add
+    the context's opacity scale and desaturation (the scene's values are not 1 and 0).
+    ``seek_through_context`` keeps a ray seeking the focus after its context saturated, without
+    compositing (``focus_saturation.glsl``): the focus depth the line overlay is tested
+    against, wherever the focus lies (only while lines are drawn). ``shadows`` adds the
+    focus's shadow ray
     (``shadow_ray_dec.glsl``, else ``shadow_none_dec.glsl``). ``ao`` adds the context's
     ambient occlusion (``context_ao_dec.glsl``).
     ``ridges`` draws ridge and valley lines on the focus from its principal curvatures,
@@ -56,7 +64,10 @@ class ShaderFeatures:
     """
 
     context: bool = True
+    opacity_scale: bool = False
+    desaturation: bool = False
     focus: bool = True
+    seek_through_context: bool = False
     shading: str = "phong"
     gradient: str = "central"
     refinement: str = "secant"
@@ -115,10 +126,12 @@ def replacements(features: ShaderFeatures) -> list[Replacement]:
     if features.adaptive and not features.step_control:
         raise ValueError("adaptive sampling needs step_control")
     declarations = ["context_dec.glsl"]
-    opacity = _post("context_opacity")
+    opacity = _post("context_opacity")  # VTK's opacity line -> the scaled one
     if features.step_control:
         declarations.append("step_dec.glsl")
         opacity = dataclasses.replace(opacity, code=read_snippet("context_opacity_step.glsl").strip())
+    elif not features.opacity_scale:
+        opacity = dataclasses.replace(opacity, code=opacity.tag)  # VTK's own
     if features.focus or features.volumetric_contours:
         declarations += ["focus_dec.glsl", f"gradient_{features.gradient}_dec.glsl"]
     # snippets sharing a tag go into one replacement (VTK keeps one per tag), in this order
@@ -129,7 +142,10 @@ def replacements(features: ShaderFeatures) -> list[Replacement]:
         init.append("contours_init.glsl")
         code = opacity.code.replace("computeOpacity(scalar)", "fc_contourOpacity(g_dataPos)")
         opacity = dataclasses.replace(opacity, code=code)
-    reps = [opacity, _post("context_color")]
+    reps = [opacity] if opacity.code != opacity.tag else []
+    if features.desaturation:
+        declarations.append("context_desaturation_dec.glsl")
+        reps.append(_post("context_color"))
     if features.step_control:
         init.append("step_init.glsl")
     if features.adaptive:
@@ -156,9 +172,15 @@ def replacements(features: ShaderFeatures) -> list[Replacement]:
         impl.append("focus_impl.glsl")
         if features.adaptive:
             exit_.append("adaptive_focus_exit.glsl")
+        if features.seek_through_context:
+            declarations.append("focus_hold_dec.glsl")
+            impl.append("focus_hold_impl.glsl")
+            exit_.append("focus_hold_exit.glsl")
+            reps.append(
+                Replacement("DepthPass::Impl", read_snippet("focus_saturation.glsl"), "before")
+            )
         exit_.append("focus_exit.glsl")
         reps += [
-            Replacement("DepthPass::Impl", read_snippet("focus_saturation.glsl"), "before"),
             Replacement("DepthPass::Exit", read_snippet("focus_depth_exit.glsl"), "after"),
             _post("shared_fetch"),
         ]
