@@ -16,6 +16,7 @@
 
 from __future__ import annotations
 
+import os
 import statistics
 from pathlib import Path
 
@@ -274,6 +275,7 @@ def _refinement_plot(refine_rows: list[dict]) -> Plot:
 def run(quick: bool = False) -> SuiteResult:
     size = (128, 128) if quick else (256, 256)
     repeats = 2 if quick else 5
+    load_before = os.getloadavg()
     datasets = _datasets(quick)
     rows: list[dict] = []
     cost_rows: list[dict] = []
@@ -287,11 +289,14 @@ def run(quick: bool = False) -> SuiteResult:
     normals = normal_rows(48 if quick else 96, _sphere_scene(1.0), size)
     gradient_rows = _gradient_rows(quick, size, repeats)
     layer_rows, memory_rows = _layer_and_memory_rows(datasets, size, repeats)
+    load_after = os.getloadavg()
     ratios = [r["default / composite"] for r in cost_rows]
     default_ratios = [r["default / composite"] for r in cost_rows if r["step (voxels)"] == 0.5]
     iso_ratios = [r["default / isosurface"] for r in cost_rows]
     summary = (
-        f"Viewport {size[0]}×{size[1]}, median of {repeats} frames. Cost of the two-level "
+        f"Viewport {size[0]}×{size[1]}, median of {repeats} frames; load average "
+        f"{load_before[0]:.1f} before, {load_after[0]:.1f} after (2 cores; ratios within one "
+        "run, not absolute times). Cost of the two-level "
         f"renderer (default refinement: {DEFAULT.label}) against VTK's plain composite of the "
         f"same context at the same step: median {statistics.median(ratios):.2f}×, "
         f"range {min(ratios):.2f}–{max(ratios):.2f}× "
