@@ -54,10 +54,17 @@ class AdaptiveSampling:
             window.AddObserver("StartEvent", self._before_frame, 0.0),
             window.AddObserver("EndEvent", self._after_frame, 0.0),
         ]
-        self._tags = [
-            renderer.AddObserver("StartEvent", self._bind),
-            renderer.AddObserver("EndEvent", self._unbind),
-        ]
+        self._tags: list[tuple[object, int]] = []
+        self.bind_during(renderer)
+
+    def bind_during(self, *renderers) -> None:
+        """Bind the map for the frames of ``renderers`` too: every renderer that draws the
+        same volume (the style pass's layer renderers) samples it, in the same frame."""
+        for r in renderers:
+            self._tags += [
+                (r, r.AddObserver("StartEvent", self._bind)),
+                (r, r.AddObserver("EndEvent", self._unbind)),
+            ]
 
     @property
     def active(self) -> bool:
@@ -145,6 +152,6 @@ class AdaptiveSampling:
     def close(self) -> None:
         for tag in self._window_tags:
             self.window.RemoveObserver(tag)
-        for tag in self._tags:
-            self.renderer.RemoveObserver(tag)
+        for r, tag in self._tags:
+            r.RemoveObserver(tag)
         self.texture.ReleaseGraphicsResources(self.window)
