@@ -52,3 +52,70 @@ bool fc_crossingAtEnd()
   fc_aboveValue = v;
   return true;
 }
+
+// The style pass's focus-diffuse pass draws over the depth buffer of the frame's final pass
+// (fc_keptDepth 1 or 2), which holds the focus depth wherever the focus lies (the seek through a
+// saturated context is then on), pushed behind the hit for the line overlay. The pass keeps that
+// depth (focus_depth_exit.glsl) and marches two steps past it (with no push it is the surface
+// itself). With fc_keptDepth 2 (a ray keeps one step along its way: no adaptive sampling) the
+// ray starts a few steps before that depth, on its own sample lattice, instead of at the box
+// entry: the final pass found no crossing before it, so the first crossing after the start is
+// the same one, between the same two samples — the same hit for a few samples of march.
+bool fc_nearStart = false;  // the ray started near the depth (fc_startNearDepth)
+
+void fc_startNearDepth()
+{
+  // the push is at most the bias and the slope term at its steepest (facing 0.05, see
+  // focus_exit.glsl), with a pixel no larger than at the depth itself
+  vec4 endEye = fc_texToView * vec4(g_terminatePos, 1.0);
+  bool perspective = in_projectionMatrix[2][3] != 0.0;
+  float pixelMM = 2.0 * (perspective ? -endEye.z / endEye.w : 1.0) * in_inverseWindowSize.y / in_projectionMatrix[1][1];
+  float behind = (fc_depthBias + fc_depthSlope * pixelMM * 20.0) / (in_sampleDistance * fc_rayStep);
+  float k = floor(g_terminatePointMax - g_currentT - behind) - 2.0;
+  g_terminatePos += 2.0 * g_dirStep;
+  g_terminatePointMax += 2.0;
+  if (fc_keptDepth != 2 || !(k > 0.0))
+  {
+    return;
+  }
+  vec3 start = g_dataPos + k * g_dirStep;
+  if (any(lessThan(start, in_texMin[0])) || any(greaterThan(start, in_texMax[0])))
+  {
+    g_exit = true;  // the depth lies beyond the box: the final pass met no focus
+    fc_seeking = false;
+    return;
+  }
+  fc_nearStart = true;
+  // the sample before the start was below the isovalue in the final pass; if it is not, the
+  // depth VTK sampled here is not the one the final pass wrote: march from the entry
+  float below = fc_value(start - g_dirStep);
+  if (below >= fc_isoN)
+  {
+    return;
+  }
+  g_dataPos = start;
+  g_currentT += k;
+  fc_belowPos = start - g_dirStep;
+  fc_belowValue = below;
+}
+
+// A ray started near the depth that met no focus there (the depth VTK samples for this pixel
+// differs from the one the final pass wrote, as it can along the silhouette): it marches again
+// from the box entry to the box exit, whatever that depth.
+bool fc_restartFromEntry()
+{
+  if (!fc_nearStart)
+  {
+    return false;
+  }
+  fc_nearStart = false;
+  fc_seeking = true;
+  g_exit = false;
+  g_dataPos = g_rayOrigin;
+  g_currentT = 0.0;
+  g_terminatePointMax = 1.0e6;
+  g_terminatePos = g_dataPos + g_terminatePointMax * g_dirStep;
+  fc_belowPos = ip_textureCoords.xyz;
+  fc_belowValue = fc_isoN;
+  return true;
+}

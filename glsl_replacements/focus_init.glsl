@@ -7,5 +7,9 @@
   fc_belowValue = fc_isoN;  // not fetched there
   // g_texToView lacks the point-data half-texel adjustment that the texture coordinates carry
   fc_texToView = g_texToView * inverse(in_cellToPoint[0]);
+  if (fc_keptDepth != 0)
+  {
+    fc_startNearDepth();
+  }
   for (int fc_segment = 0; fc_segment < 2; ++fc_segment)
   {

@@ -48,3 +48,106 @@ def test_every_volume_pass_of_a_styled_adaptive_frame_samples_the_importance_map
     edges = (styled[..., :3].max(-1) == 0) & (styled[..., 3] == 255)
     assert edges.sum() > 50
     assert np.abs(styled - plain).mean() < 1.0
+
+
+def _shell(scene) -> None:
+    """A context shell just outside the focus, opaque over part of it (the seek's case)."""
+    scene.context.opacity_points = ((-30.0, 0.0), (-4.0, 0.0), (-3.0, 0.6), (-1.0, 0.6), (-0.5, 0.0))
+    scene.context.opacity_scale = 3.0
+
+
+def _diffuse_layers(volume, scene, monkeypatch, from_depth: bool):
+    """The style pass's focus-diffuse layer and mask of one styled frame."""
+    from fcvr_vtk.render import mapper
+
+    if not from_depth:
+        real = mapper.sa.uniforms
+        monkeypatch.setattr(
+            mapper.sa, "uniforms", lambda *a: real(*a[:8], min(a[8], 1))
+        )
+    with OffscreenRenderer(volume, scene, SIZE) as r:
+        grabbed = {}
+        read = r.style_pass._read
+
+        def grab(name, depth):
+            read(name, depth)
+            grabbed[name] = r.style_pass._layers[name]
+            if depth:
+                grabbed[f"{name}_mask"] = r.style_pass._layers[f"{name}_mask"]
+
+        r.style_pass._read = grab
+        styled = r.render(layers=False).rgba
+        grabbed = dict(grabbed)
+        # the on-request layer pass: the focus alone, marched from the box entry
+        grabbed["reference"] = r.render(layers=True).focus_diffuse
+    monkeypatch.undo()
+    return grabbed, styled
+
+
+@pytest.mark.parametrize("grid", ["cubic", "mirrored oblique", "non-cubic"])
+def test_the_focus_diffuse_pass_started_at_the_final_depth_finds_the_same_hits(grid, monkeypatch):
+    """The edge styles' focus-diffuse pass starts its rays just before the depth the final pass
+    left: the same layer and mask as a pass marching from the box entry, also where the context
+    hides the focus, on a mirrored oblique grid and a strongly non-cubic one."""
+    from orientation_grids import OBLIQUE, oblique_grids
+
+    scene = sphere_scene(step=0.5)
+    if grid == "cubic":
+        volume = sphere_distance(48, 16.0)
+    elif grid == "non-cubic":
+        volume = sphere_distance(48, 16.0, spacing=(0.6, 1.0, 2.2))
+    else:
+        volume = oblique_grids(OBLIQUE["mirrored, 15 about (1, -2, 3)"])[0]
+        scene.focus.iso = 0.0
+    scene.camera.elevation, scene.camera.azimuth = 25.0, 35.0
+    _shell(scene)
+    apply_style(scene, "Sobel")
+    near, styled_near = _diffuse_layers(volume, scene, monkeypatch, from_depth=True)
+    full, styled_full = _diffuse_layers(volume, scene, monkeypatch, from_depth=False)
+    assert 0.02 < full["diffuse_mask"].mean() < 0.9
+    assert (full["final"][..., 3][full["diffuse_mask"]] == 255).mean() > 0.1  # hidden focus too
+    mask = full["final_mask"]
+    for layers in (near, full):
+        assert np.array_equal(layers["diffuse_mask"], mask)
+        assert np.all(layers["diffuse"][mask, 3] > 0) and np.all(layers["diffuse"][~mask] == 0)
+        # the on-request layer (its alpha holds no light fraction): the same diffuse colours
+        rgb = np.abs(layers["diffuse"][..., :3].astype(int) - full["reference"][..., :3])
+        assert rgb.max() <= 1, rgb.max()
+    assert np.abs(near["diffuse"].astype(int) - full["diffuse"].astype(int)).max() <= 1
+    assert np.abs(styled_near.astype(int) - styled_full.astype(int)).max() <= 1
+
+
+def test_a_style_and_adaptive_sampling_in_one_viewport_of_several(volume):
+    """A plotter with two viewports: the volume's style and importance map cover its own
+    viewport, the other stays as drawn, and the styled viewport is the one-viewport image."""
+    from fcvr_vtk import offscreen
+    from fcvr_vtk.render import add_focus_context
+
+    offscreen.prefer_egl()
+    import pyvista as pv
+
+    scene = sphere_scene(step=1.0)
+    apply_style(scene, "Sobel")
+    scene.adaptive.enabled = True
+    w, h = SIZE
+    shots = []
+    for shape in ((1, 1), (1, 2)):
+        plotter = pv.Plotter(off_screen=True, window_size=(w * shape[1], h), shape=shape)
+        plotter.background_color = "black"
+        if shape == (1, 2):
+            plotter.subplot(0, 0)
+            plotter.add_mesh(pv.Sphere(radius=5.0), color="red", lighting=False)
+            plotter.subplot(0, 1)
+        handle = add_focus_context(plotter, volume, scene.copy())
+        plotter.show(auto_close=False)
+        plotter.render()
+        shots.append(plotter.screenshot(return_img=True).astype(int))
+        assert handle.adaptive.uploaded.shape == (h, w)
+        handle.remove()
+        plotter.close()
+    single, double = shots
+    left, right = double[:, :w], double[:, w:]
+    red = (left[..., 0] > 200) & (left[..., 1] < 60)
+    assert red.mean() > 0.05  # the other viewport keeps its mesh
+    assert single[..., :3].max() > 100  # the focus is drawn
+    assert np.abs(right - single).mean() < 2.0

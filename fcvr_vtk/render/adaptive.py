@@ -18,7 +18,7 @@ import numpy as np
 
 from ..sampling import ImportanceMap
 from ..volume import Volume
-from .layers import read_rgba
+from .layers import read_rgba, viewport_rect
 from .mapper import FocusContextVolume
 
 __all__ = ["AdaptiveSampling", "project_corners"]
@@ -78,7 +78,7 @@ class AdaptiveSampling:
         return repr(sorted(data.items()))
 
     def _frame_key(self) -> tuple[tuple[int, int], Hashable, np.ndarray]:
-        size = tuple(self.window.GetSize())
+        size = viewport_rect(self.renderer)[2:]  # the map covers the volume's viewport
         corners = project_corners(self.renderer, self.focus_context.volume, size)
         return size, self._look(), corners
 
@@ -112,7 +112,8 @@ class AdaptiveSampling:
         if not self.active or self.map is None:
             return
         size, look, corners = self._frame_key()
-        alpha = read_rgba(self.window)[..., 3].astype(np.float32) / 255.0
+        rgba = read_rgba(self.window, viewport_rect(self.renderer))
+        alpha = rgba[..., 3].astype(np.float32) / 255.0
         self.map.observe(alpha, size, look, corners)
 
     def use_map(self, important: np.ndarray) -> None:

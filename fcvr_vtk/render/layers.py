@@ -21,31 +21,41 @@ __all__ = [
     "RenderResult",
     "read_rgba",
     "read_window_depth",
+    "viewport_rect",
     "unproject",
     "split_light_fraction",
     "write_png",
 ]
 
 
-def read_rgba(window) -> np.ndarray:
-    """The window's colour buffer as uint8 (H, W, 4), top row first."""
+def viewport_rect(renderer) -> tuple[int, int, int, int]:
+    """``renderer``'s viewport in window pixels: x, y of its lower-left corner, width, height."""
+    x, y = renderer.GetOrigin()
+    w, h = renderer.GetSize()
+    return int(x), int(y), int(w), int(h)
+
+
+def read_rgba(window, rect: tuple[int, int, int, int] | None = None) -> np.ndarray:
+    """The window's colour buffer (or the ``rect`` of :func:`viewport_rect`) as uint8
+    (H, W, 4), top row first."""
     from vtkmodules.util import numpy_support
     from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
 
-    w, h = window.GetSize()
+    x, y, w, h = rect if rect is not None else (0, 0, *window.GetSize())
     data = vtkUnsignedCharArray()
-    window.GetRGBACharPixelData(0, 0, w - 1, h - 1, 0, data)
+    window.GetRGBACharPixelData(x, y, x + w - 1, y + h - 1, 0, data)
     return numpy_support.vtk_to_numpy(data).reshape(h, w, 4)[::-1].copy()
 
 
-def read_window_depth(window) -> np.ndarray:
-    """The window's depth buffer as float32 (H, W) in [0, 1], top row first."""
+def read_window_depth(window, rect: tuple[int, int, int, int] | None = None) -> np.ndarray:
+    """The window's depth buffer (or the ``rect`` of :func:`viewport_rect`) as float32 (H, W)
+    in [0, 1], top row first."""
     from vtkmodules.util import numpy_support
     from vtkmodules.vtkCommonCore import vtkFloatArray
 
-    w, h = window.GetSize()
+    x, y, w, h = rect if rect is not None else (0, 0, *window.GetSize())
     data = vtkFloatArray()
-    window.GetZbufferData(0, 0, w - 1, h - 1, data)
+    window.GetZbufferData(x, y, x + w - 1, y + h - 1, data)
     return numpy_support.vtk_to_numpy(data).reshape(h, w)[::-1].copy()
 
 

@@ -109,6 +109,11 @@ class FocusContextVolume:
         #: the focus-diffuse layer writes the exact hit depth (False: the depth of the final
         #: image, pushed behind the surface for the line overlay; see :meth:`layer_mode`)
         self.exact_layer_depth = True
+        #: the focus-diffuse layer is drawn over the depth buffer of the same frame's final pass
+        #: (the style pass): it keeps that depth and its rays start just before it (a uniform,
+        #: see :func:`~fcvr_vtk.render.shader_assembly.uniforms`), except with adaptive
+        #: sampling, whose rays change their step on the way
+        self.layer_from_depth = False
         #: compile the principal-curvature layer (``LAYER_CURVATURE``) in; a feature switch
         self.curvature_layer = False
         #: the curvature layer writes ``0.5 + 0.5 κ · curvature_scale`` (κ in 1/mm)
@@ -154,7 +159,10 @@ class FocusContextVolume:
     def sync(self) -> None:
         """Bring the VTK objects up to date with the scene, touching only what differs."""
         scene = self.scene
-        lines = self._overlay_lines or scene.lines.contours or scene.lines.suggestive
+        # the depth of the focus wherever it lies: for the line overlay's depth test, and for the
+        # style pass's focus-diffuse layer (edges also where the context hides the focus)
+        edges = scene.style.edges != "none"
+        lines = self._overlay_lines or scene.lines.contours or scene.lines.suggestive or edges
         features = sa.ShaderFeatures(
             context=not self.fallback,
             opacity_scale=scene.context.opacity_scale != 1.0,
@@ -206,6 +214,13 @@ class FocusContextVolume:
                 f"the focus isovalue {iso:g} {where}: only the context is drawn"
             )
             iso = _UNREACHABLE
+        assert self._features is not None
+        # a layer pass can start at the final pass's depth when the depth is there wherever the
+        # focus lies and the rays keep one step along their way (no adaptive sampling)
+        kept = 0
+        if self.layer_from_depth:
+            starts = self._features.seek_through_context and not self._features.adaptive
+            kept = 2 if starts else 1
         exact = self._layer_mode == sa.LAYER_FOCUS_DIFFUSE and self.exact_layer_depth
         bias = 0.0 if exact else self._depth_bias_mm
         slope = 0.0 if exact else self.scene.lines.width
@@ -218,9 +233,9 @@ class FocusContextVolume:
             slope,
             self._layer_mode,
             self.curvature_scale,
+            kept,
         )
         values.update(sa.lighting_uniforms(self.scene.lighting, self._min_spacing, self._renders))
-        assert self._features is not None
         values.update(
             sa.sampling_uniforms(
                 self._features,
@@ -252,7 +267,8 @@ class FocusContextVolume:
     @property
     def overlay_lines(self) -> bool:
         """Lines are drawn over the image (set by the line overlay's owner). While they are, or
-        while the scene's ``lines`` section turns a kind on, rays keep seeking the focus after
+        while the scene's ``lines`` section turns a kind on or its style has edges (the style
+        pass's focus-diffuse layer starts at that depth), rays keep seeking the focus after
         their context saturated, so that the depth buffer the lines are tested against holds the
         focus wherever it lies; otherwise a ray ends where its context saturates, as in VTK.
         A feature switch: a change that switches the seek rebuilds the shader."""

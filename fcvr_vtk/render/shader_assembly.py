@@ -224,13 +224,17 @@ def uniforms(
     depth_slope_px: float,
     layer_mode: int,
     curvature_scale: float = 1.0,
+    kept_depth: int = 0,
 ) -> dict[str, UniformValue]:
     """The snippets' uniforms for the scene's ``focus``, ``context`` and ``style`` sections.
 
     ``iso`` is the isovalue to use in data units (the caller moves it out of reach when the
     focus isovalue lies outside the data); ``depth_bias_mm`` and ``depth_slope_px`` push the
     depth written for the focus behind the surface (see ``focus_exit.glsl``); ``layer_mode`` is
-    one of ``LAYER_*``; the curvature layer writes ``κ · curvature_scale`` (κ in 1/mm).
+    one of ``LAYER_*``; the curvature layer writes ``κ · curvature_scale`` (κ in 1/mm);
+    ``kept_depth`` is for the focus-diffuse layer drawn over the depth buffer of the frame's
+    final pass: 1 keeps that depth, 2 also starts the rays just before it
+    (``fc_startNearDepth`` in ``focus_dec.glsl``).
     """
     return {
         "fc_iso": float(iso),
@@ -250,6 +254,7 @@ def uniforms(
         "fc_depthBias": float(depth_bias_mm),
         "fc_depthSlope": float(depth_slope_px),
         "fc_layerMode": int(layer_mode),
+        "fc_keptDepth": int(kept_depth) if layer_mode == LAYER_FOCUS_DIFFUSE else 0,
         "fc_contextOpacityScale": float(context.opacity_scale),
         "fc_desaturation": float(context.desaturation),
         "fc_ridgeThreshold": float(style.ridge_threshold),

@@ -1,7 +1,7 @@
 """A scene's image-space style on every frame of a window (offscreen or a pyvista plotter).
 
 Design (one ``window.Render()`` per styled frame; the choice and its numbers are in
-``docs/render-notes.md``): the window gets three more renderers that share the main renderer's
+``docs/npr.md``): the window gets three more renderers that share the main renderer's
 camera and viewport, in layers between the main renderer (layer 0) and the line overlay
 (layer :data:`~fcvr_vtk.render.line_overlay.LINE_LAYER`):
 
@@ -9,16 +9,22 @@ camera and viewport, in layers between the main renderer (layer 0) and the line 
    reads the colour and depth buffers (the volume writes a depth only where its ray met the
    focus: where the focus is visible);
 2. layer 1, only for a style with edges: a renderer holding the *same* ``vtkVolume`` (one GPU
-   copy of the scan, one shader) redraws it as the focus-diffuse layer, and, for the order
-   lines-under-context, another as the context in front of the focus; each ``StartEvent``
-   sets the layer uniform and its ``EndEvent`` reads the buffer back and restores it;
+   copy of the scan, one shader) redraws it as the focus-diffuse layer over the final pass's
+   depth buffer, which it keeps: its rays start just before the focus depth the final pass
+   left (``fc_startNearDepth``, ``focus_dec.glsl``; the seek through a saturated context is on
+   for edge styles, so that depth is there wherever the focus lies), so the pass costs a few
+   samples per ray instead of a second march (Sobel: 2.05-2.14x the unstyled frame at 512² ->
+   1.23-1.33x, 1.10x at 1024²; docs/npr.md); for the order lines-under-context another renderer draws the context in
+   front of the focus; each ``StartEvent`` sets the layer uniforms and its ``EndEvent`` reads
+   the buffer back and restores them;
 3. layer 2: an empty renderer that keeps the buffers; at its ``EndEvent`` the styled frame
    computed by :func:`fcvr_vtk.npr.chain.stylise` is written into the colour buffer unblended
    (``SetRGBACharPixelData``: the pixels land exactly as computed, and the depth stays the
    focus's, which the line overlay is tested against; a 2-D image actor wrote depth 0).
 
 A style with no image-space work (none, or object-space lines and shading only) turns the extra
-renderers off: the frame costs what it cost before.
+renderers off: the frame costs what it cost before. The layers are read from and written to the
+main renderer's viewport only (a plotter may hold several).
 """
 
 from __future__ import annotations
@@ -30,7 +36,7 @@ import numpy as np
 from ..npr.chain import stylise
 from ..scene import Style
 from . import shader_assembly as sa
-from .layers import read_rgba, read_window_depth
+from .layers import read_rgba, read_window_depth, viewport_rect
 from .mapper import FocusContextVolume
 
 __all__ = ["StylePass"]
@@ -78,6 +84,8 @@ class StylePass:
         self.composer.SetPreserveDepthBuffer(1)
         for r in (self.diffuse_renderer, self.front_renderer):
             r.AddVolume(focus_context.actor)
+        # the focus-diffuse pass starts its rays at the focus depth the final pass left
+        self.diffuse_renderer.SetPreserveDepthBuffer(1)
         if window.GetNumberOfLayers() <= COMPOSER_LAYER:
             window.SetNumberOfLayers(COMPOSER_LAYER + 1)
         for r in (self.diffuse_renderer, self.front_renderer, self.composer):
@@ -126,13 +134,15 @@ class StylePass:
     def _set_layer(self, mode: int) -> None:
         fcv = self.focus_context
         fcv.exact_layer_depth = False
+        fcv.layer_from_depth = True
         fcv.layer_mode = mode
 
     def _read(self, name: str, depth: bool) -> None:
         t0 = time.perf_counter()
-        self._layers[name] = read_rgba(self.window)
+        rect = viewport_rect(self.main)  # the volume's viewport (a plotter may hold several)
+        self._layers[name] = read_rgba(self.window, rect)
         if depth:  # the volume writes a depth only where its ray met the focus
-            self._layers[f"{name}_mask"] = read_window_depth(self.window) < 1.0
+            self._layers[f"{name}_mask"] = read_window_depth(self.window, rect) < 1.0
         self.filter_s += time.perf_counter() - t0
 
     def _read_final(self, *_args) -> None:
@@ -144,6 +154,7 @@ class StylePass:
         fcv = self.focus_context
         fcv.layer_mode = sa.LAYER_FINAL
         fcv.exact_layer_depth = True
+        fcv.layer_from_depth = False
 
     def _read_diffuse(self, *_args) -> None:
         self._restore()
@@ -168,9 +179,9 @@ class StylePass:
             self._layers.get("front"),
         )
         self._layers.clear()
-        h, w = styled.shape[:2]
+        x, y, w, h = viewport_rect(self.main)
         pixels = numpy_support.numpy_to_vtk(np.ascontiguousarray(styled[::-1]).reshape(-1, 4))
-        self.window.SetRGBACharPixelData(0, 0, w - 1, h - 1, pixels, 0, 0)
+        self.window.SetRGBACharPixelData(x, y, x + w - 1, y + h - 1, pixels, 0, 0)
         self.filter_s += time.perf_counter() - t0
 
     def detach(self) -> None:
