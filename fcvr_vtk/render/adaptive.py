@@ -54,17 +54,9 @@ class AdaptiveSampling:
             window.AddObserver("StartEvent", self._before_frame, 0.0),
             window.AddObserver("EndEvent", self._after_frame, 0.0),
         ]
-        self._tags: list[tuple[object, int]] = []
-        self.bind_during(renderer)
-
-    def bind_during(self, *renderers) -> None:
-        """Bind the map for the frames of ``renderers`` too: every renderer that draws the
-        same volume (the style pass's layer renderers) samples it, in the same frame."""
-        for r in renderers:
-            self._tags += [
-                (r, r.AddObserver("StartEvent", self._bind)),
-                (r, r.AddObserver("EndEvent", self._unbind)),
-            ]
+        # bound from the renderer's start to the window's end: every pass of the frame that
+        # draws the volume (the style pass's layer renderers too) samples it
+        self._tag = renderer.AddObserver("StartEvent", self._bind)
 
     @property
     def active(self) -> bool:
@@ -87,6 +79,7 @@ class AdaptiveSampling:
             self.last_reset = self.before_frame()
 
     def _after_frame(self, *_) -> None:
+        self._unbind()
         if not self.frozen:
             self.after_frame()
 
@@ -153,6 +146,5 @@ class AdaptiveSampling:
     def close(self) -> None:
         for tag in self._window_tags:
             self.window.RemoveObserver(tag)
-        for r, tag in self._tags:
-            r.RemoveObserver(tag)
+        self.renderer.RemoveObserver(self._tag)
         self.texture.ReleaseGraphicsResources(self.window)

@@ -105,7 +105,6 @@ class OffscreenRenderer(SceneHolder):
         self.first_frame_s: float | None = None
         self.view = apply_camera(self.renderer, volume, self.scene.camera)
         self.adaptive = AdaptiveSampling(self.focus_context, self.window, self.renderer)
-        self.adaptive.bind_during(*self.style_pass.layer_renderers)
         self.keeper: TimeCriticalKeeper | None = None
 
     @property

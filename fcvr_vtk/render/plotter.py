@@ -118,7 +118,6 @@ class FocusContextHandle(SceneHolder):
         self._apply_camera()
         #: the importance map of ``scene.adaptive`` (inactive while adaptive sampling is off)
         self.adaptive = AdaptiveSampling(self.focus_context, plotter.render_window, renderer)
-        self.adaptive.bind_during(*self.style_pass.layer_renderers)
         self._removed = False
         plotter.add_on_render_callback(self._after_render)
         # lights added later (e.g. a new light kit) are tamed before each render

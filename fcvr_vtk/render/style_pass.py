@@ -107,11 +107,6 @@ class StylePass:
         self._style: Style | None = None
         self.update()
 
-    @property
-    def layer_renderers(self) -> tuple:
-        """The renderers that redraw the volume as a layer (they draw only for edge styles)."""
-        return (self.diffuse_renderer, self.front_renderer)
-
     # -- which renderers draw ---------------------------------------------------------------
     def update(self) -> None:
         """Switch the extra renderers on or off for the scene's style (call after changes)."""
