@@ -294,8 +294,9 @@ def run(quick: bool = False) -> SuiteResult:
         tables.append(Table(
             "Styled frames (CT head)", list(frames[0]), frames,
             "One offscreen window; edge styles redraw the shared vtkVolume once more as the "
-            "focus-diffuse layer (style_pass.py). Image-space CPU: read-backs, filters, "
-            "compositing inside the frame."))  # fmt: skip
+            "focus-diffuse layer, its rays started at the focus depth the final pass left "
+            "(style_pass.py). Image-space CPU: read-backs, filters, compositing inside the "
+            "frame."))  # fmt: skip
         tables.append(Table("Heaviest style's chain", list(chain[0]), chain,
                             "On the frame's own layers, without the read-backs."))
     tables.append(Table(
