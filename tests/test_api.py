@@ -226,6 +226,31 @@ def test_lines_follow_the_plotter_camera_until_lines_are_given(tmp_path):
 
 
 @pytest.mark.render
+def test_one_rendering_per_plotter_and_another_after_remove():
+    """As in the app's console: the plotter shows a scan; a second add_focus_context is refused
+    in one line, and after handle.remove() another scan takes its place at once."""
+    abdomen = fc.load(fc.sample_path("ct-abdomen"))
+    p = pv.Plotter(off_screen=True, window_size=(96, 96))
+    h = fc.add_focus_context(p, abdomen, fc.Scene.from_preset("ct-bone"))
+    p.show(auto_close=False)
+    first = p.screenshot(return_img=True).astype(float)
+    z, y, x = np.mgrid[-1:1:32j, -1:1:32j, -1:1:32j]
+    ball = (1000 * (1 - np.sqrt(x**2 + y**2 + z**2))).astype(np.int16)
+    with pytest.raises(FcvrError, match="already shows") as info:
+        fc.add_focus_context(p, ball, spacing=(4, 4, 4))
+    assert "\n" not in str(info.value)
+    h.remove()
+    h2 = fc.add_focus_context(p, ball, fc.Scene(), spacing=(4, 4, 4))  # renders: already shown
+    second = p.screenshot(return_img=True).astype(float)
+    reference = fc.render_image(ball, fc.Scene(), (96, 96), spacing=(4, 4, 4), layers=False)
+    expected = reference.image(tuple(p.background_color.float_rgb)).astype(float)
+    assert np.abs(second - first).mean() > 5
+    assert np.abs(second - expected).mean() < 2.0
+    h2.remove()
+    p.close()
+
+
+@pytest.mark.render
 def test_plotter_takes_a_numpy_array_with_spacing():
     z, y, x = np.mgrid[-1:1:32j, -1:1:32j, -1:1:32j]
     ball = (1000 * (1 - np.sqrt(x**2 + y**2 + (z * 2) ** 2))).astype(np.int16)

@@ -20,9 +20,11 @@ The window's multisampling is turned off (as offscreen): a screenshot then equal
 from __future__ import annotations
 
 import dataclasses
+import weakref
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
+from ..errors import FcvrError
 from ..scene import Scene
 from ..volume import Volume
 from ..volume_input import VolumeLike, as_volume
@@ -39,6 +41,10 @@ if TYPE_CHECKING:
     import pyvista
 
 __all__ = ["FocusContextHandle", "PlotterLayers", "add_focus_context"]
+
+#: the handle drawing in each plotter: one per plotter, since the style pass reads and writes
+#: the plotter's whole window
+_HANDLES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 @dataclasses.dataclass(frozen=True)
@@ -120,9 +126,11 @@ class FocusContextHandle(SceneHolder):
         self.adaptive = AdaptiveSampling(self.focus_context, plotter.render_window, renderer)
         self._removed = False
         plotter.add_on_render_callback(self._after_render)
+        _HANDLES[plotter] = self
         # lights added later (e.g. a new light kit) are tamed before each render
         self._light_tag = renderer.AddObserver("StartEvent", lambda *_: still_headlights(renderer))
         self._lines_tag = renderer.AddObserver("StartEvent", self._follow_lines)
+        plotter.render()  # a plotter already on screen shows it now (before show(): a no-op)
 
     def __repr__(self) -> str:
         state = "removed" if self._removed else "active"
@@ -190,6 +198,8 @@ class FocusContextHandle(SceneHolder):
         if self._removed:
             return
         self._removed = True
+        if _HANDLES.get(self.plotter) is self:
+            del _HANDLES[self.plotter]
         self.plotter.renderer.RemoveObserver(self._light_tag)
         self.plotter.renderer.RemoveObserver(self._lines_tag)
         self.plotter.renderer.RemoveVolume(self.focus_context.actor)
@@ -234,6 +244,13 @@ def add_focus_context(
     FocusContextHandle
         The live scene, the layers, the lines; ``handle.remove()`` takes it all out again.
 
+    Raises
+    ------
+    FcvrError
+        The plotter already shows a focus + context rendering (one per plotter: the style pass
+        reads and writes its whole window); ``remove()`` that handle first, or use another
+        plotter.
+
     Notes
     -----
     In Jupyter, a plotter whose notebook backend renders in the browser (``client``,
@@ -254,6 +271,12 @@ def add_focus_context(
     >>> h.scene.focus.iso = 400.0                      # a uniform: re-renders, no rebuild
     >>> p.close()
     """
+    current = _HANDLES.get(plotter)
+    if current is not None:
+        raise FcvrError(
+            f"this plotter already shows {current.volume!r}: call handle.remove() first, or use "
+            "another plotter (one focus + context rendering per plotter)"
+        )
     server_side_backend(plotter)
     return FocusContextHandle(
         plotter,
