@@ -7,6 +7,7 @@ from __future__ import annotations
 import doctest
 import inspect
 import json
+import os
 import subprocess
 import sys
 import warnings
@@ -173,9 +174,12 @@ print(json.dumps({
 
 def _acceptance(tmp_path, path, kind) -> dict:
     out = tmp_path / f"{kind}.png"
+    # headless, as on a server or in CI: no DISPLAY, so VTK takes its EGL offscreen window (under
+    # a shared Xvfb, GLX contexts of parallel test runs have failed with BadAccess)
+    env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
     r = subprocess.run(
         [sys.executable, "-c", ACCEPTANCE, str(path), kind, str(out)],
-        capture_output=True, text=True, timeout=300,
+        capture_output=True, text=True, timeout=300, env=env,
     )
     assert r.returncode == 0, r.stderr[-2000:]
     return json.loads(r.stdout.strip().splitlines()[-1])

@@ -42,8 +42,8 @@ if TYPE_CHECKING:
 
 __all__ = ["FocusContextHandle", "PlotterLayers", "add_focus_context"]
 
-#: the handle drawing in each plotter: one per plotter, since the style pass reads and writes
-#: the plotter's whole window
+#: plotter -> weak reference to the handle drawing in it: one per plotter, since the style pass
+#: reads and writes the plotter's whole window (weak both ways: the registry keeps nothing alive)
 _HANDLES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
@@ -126,7 +126,7 @@ class FocusContextHandle(SceneHolder):
         self.adaptive = AdaptiveSampling(self.focus_context, plotter.render_window, renderer)
         self._removed = False
         plotter.add_on_render_callback(self._after_render)
-        _HANDLES[plotter] = self
+        _HANDLES[plotter] = weakref.ref(self)
         # lights added later (e.g. a new light kit) are tamed before each render
         self._light_tag = renderer.AddObserver("StartEvent", lambda *_: still_headlights(renderer))
         self._lines_tag = renderer.AddObserver("StartEvent", self._follow_lines)
@@ -188,6 +188,13 @@ class FocusContextHandle(SceneHolder):
         self.style_pass.update()
         self.plotter.render()
 
+    @staticmethod
+    def _registered(plotter) -> FocusContextHandle | None:
+        """The live handle drawing in ``plotter``, if any."""
+        ref = _HANDLES.get(plotter)
+        handle = ref() if ref is not None else None
+        return handle if handle is not None and not handle._removed else None
+
     def _after_render(self, plotter) -> None:
         # runs after pyvista's render, outside VTK's Render: safe to render again
         if not self._removed and self.focus_context.check_compile():
@@ -198,7 +205,7 @@ class FocusContextHandle(SceneHolder):
         if self._removed:
             return
         self._removed = True
-        if _HANDLES.get(self.plotter) is self:
+        if self._registered(self.plotter) is self:
             del _HANDLES[self.plotter]
         self.plotter.renderer.RemoveObserver(self._light_tag)
         self.plotter.renderer.RemoveObserver(self._lines_tag)
@@ -271,7 +278,7 @@ def add_focus_context(
     >>> h.scene.focus.iso = 400.0                      # a uniform: re-renders, no rebuild
     >>> p.close()
     """
-    current = _HANDLES.get(plotter)
+    current = FocusContextHandle._registered(plotter)
     if current is not None:
         raise FcvrError(
             f"this plotter already shows {current.volume!r}: call handle.remove() first, or use "
