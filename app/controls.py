@@ -7,6 +7,7 @@ a change made from the console or a loaded session shows up here the same way.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Protocol
 
 from PySide6 import QtCore, QtWidgets
 
@@ -74,3 +75,21 @@ def check(text: str, on: bool, on_change: Callable[[bool], None]) -> QtWidgets.Q
     box.setChecked(on)
     box.toggled.connect(on_change)
     return box
+
+
+class DragHooks(Protocol):
+    """What brackets a drag (the window's :class:`~.interaction_speed.InteractionSpeed`: the
+    time-critical keeper holds the frame rate between ``begin`` and ``end``)."""
+
+    def begin(self, *_) -> None: ...
+
+    def end(self, *_) -> None: ...
+
+
+def bracket_drags(hooks: DragHooks | None, *pairs) -> None:
+    """Connect each (pressed, released) signal pair to ``hooks``' begin and end."""
+    if hooks is None:
+        return
+    for pressed, released in pairs:
+        pressed.connect(hooks.begin)
+        released.connect(hooks.end)

@@ -1,105 +1,133 @@
-"""The focus panel: isovalue slider in data units, preset, style and shading choosers, line
-toggles. Like every panel it only writes to the scene and follows it (see :mod:`fcvr_app`)."""
+"""The focus panel: the isovalue over the histogram of the scan (log counts, data units: HU
+for a CT) with a slider and a numeric field; focus on/off, shading model, colour, opacity and
+the hit refinement.
+
+The isovalue, colour, opacity and refinement steps are uniforms (a drag re-renders without a
+shader build); focus on/off, the shading model and the refinement method are feature switches.
+"""
 
 from __future__ import annotations
 
 from PySide6 import QtCore, QtWidgets
 
-from fcvr_vtk import presets
-from fcvr_vtk.initial_scene import in_hounsfield_units, initial_scene
-from fcvr_vtk.scene import SHADING_MODELS, Adaptive, Lighting, Lines, Style, TimeCritical
-from fcvr_vtk.styles import apply_style, describe_style, style_names
+import fcvr_vtk
+from fcvr_vtk.histogram import Histogram
+from fcvr_vtk.initial_scene import in_hounsfield_units
+from fcvr_vtk.scene import (
+    REFINEMENT_METHODS, SHADING_MODELS, Adaptive, Lighting, Lines, Scene, Style, TimeCritical,
+)
 
-from .controls import ValueSlider, check, combo
+from .controls import DragHooks, ValueSlider, bracket_drags
+from .histogram_view import IsoHistogram, histogram_of
+from .scene_form import Field, SceneForm
+
+__all__ = ["FocusPanel", "keep_view_settings"]
+
+FOCUS_FIELDS = (
+    Field("focus", "enabled", "Focus surface", "check"),
+    Field("focus", "shading", "Shading", "choice", choices=SHADING_MODELS, enabled_by="enabled"),
+    Field("focus", "color", "Colour", "color", enabled_by="enabled"),
+    Field(
+        "focus", "opacity", "Opacity", "slider", 0.01, 1.0, enabled_by="enabled",
+        tip="below 1 the rays go on behind the surface through the context",
+    ),
+    Field(
+        "focus", "refinement", "Refinement", "choice", choices=REFINEMENT_METHODS,
+        enabled_by="enabled",
+        tip="secant: regula falsi (Illinois); bisection: the thesis's halving",
+    ),
+    Field("focus", "bisection", "Refinement steps", "int", 0, 32, enabled_by="enabled"),
+)
+
+
+
+
+
+def keep_view_settings(chosen: Scene, current: Scene) -> Scene:
+    """``chosen`` (a preset's scene) with the line choices, speed settings, lighting and style
+    of ``current``: what the user set up stays when the preset or the scan changes."""
+    chosen.lines = Lines.from_dict(current.lines.to_dict())
+    chosen.time_critical = TimeCritical.from_dict(current.time_critical.to_dict())
+    chosen.adaptive = Adaptive.from_dict(current.adaptive.to_dict())
+    chosen.lighting = Lighting.from_dict(current.lighting.to_dict())
+    chosen.style = Style.from_dict(current.style.to_dict())
+    return chosen
 
 
 class FocusPanel(QtWidgets.QWidget):
-    """Edits ``window.scene``'s focus, preset, style and line kinds; the isovalue range follows
-    ``window.volume``."""
+    """Edits ``scene.focus`` of ``volume``.
+    ``drags`` (the window's time-critical keeper) brackets every drag."""
 
-    def __init__(self, window) -> None:
-        super().__init__()
-        self.window_ = window
-        self.scene = scene = window.scene
+    def __init__(
+        self,
+        scene: Scene,
+        volume: fcvr_vtk.Volume,
+        parent=None,
+        *,
+        drags: DragHooks | None = None,
+    ) -> None:
+        super().__init__(parent)
+        self.scene = scene
+        self.plot = IsoHistogram(histogram_of(volume))
+        self.plot.setToolTip("voxel count per value (log scale); click or drag to set the isovalue")
         self.iso = ValueSlider(0.0, 1.0)
-        self.iso.valueChanged.connect(self._set_iso)
-        self.preset = combo(presets.preset_names(), self._set_preset)
-        if window.preset_name:
-            with QtCore.QSignalBlocker(self.preset):
-                self.preset.setCurrentText(window.preset_name)
-        self.shading = combo(list(SHADING_MODELS), self._set_shading)
-        self.style = combo(style_names(), self._set_style)
-        for i, name in enumerate(style_names()):
-            self.style.setItemData(i, describe_style(name), QtCore.Qt.ItemDataRole.ToolTipRole)
-        self.contours = check("Contours", scene.lines.contours, self._set_line_kind("contours"))
-        self.suggestive = check(
-            "Suggestive contours", scene.lines.suggestive, self._set_line_kind("suggestive")
+        self.field = QtWidgets.QDoubleSpinBox()
+        self.field.setDecimals(1)
+        self.field.setKeyboardTracking(False)  # typed digits apply on Enter, not one by one
+        self.set_volume(volume)
+        for signal in (self.plot.valueChanged, self.iso.valueChanged, self.field.valueChanged):
+            signal.connect(self._set_iso)
+        bracket_drags(
+            drags,
+            (self.plot.pressed, self.plot.released),
+            (self.iso.slider.sliderPressed, self.iso.slider.sliderReleased),
         )
-        form = QtWidgets.QFormLayout(self)
-        form.addRow("Focus isovalue", self.iso)
-        form.addRow("Preset", self.preset)
-        form.addRow("Style", self.style)
-        form.addRow("Shading", self.shading)
-        form.addRow("Lines", self.contours)
-        form.addRow("", self.suggestive)
-        self._volume_changed()
-        window.volume_changed.connect(self._volume_changed)
+        self.form = SceneForm(scene, FOCUS_FIELDS, drags=drags)
+
+        layout = QtWidgets.QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(self.plot)
+        row = QtWidgets.QHBoxLayout()
+        row.addWidget(self.iso, 1)
+        row.addWidget(self.field)
+        iso_row = QtWidgets.QFormLayout()
+        iso_row.addRow("Isovalue", row)
+        layout.addLayout(iso_row)
+        layout.addWidget(self.form)
+        layout.addStretch(1)
+        self.follow()
         self._unobserve = scene.observe(self._scene_changed)
 
-    def _volume_changed(self) -> None:
-        volume = self.window_.volume
+    @property
+    def histogram(self) -> Histogram:
+        return self.plot.histogram
+
+    def set_volume(self, volume: fcvr_vtk.Volume) -> None:
+        """Edit the isovalue of ``volume`` (another scan opened) from now on."""
+        self.plot.set_histogram(histogram_of(volume))
+        self.unit = "HU" if in_hounsfield_units(volume) else ""
         lo, hi = volume.value_range
-        self.iso.set_range(lo, hi, "HU" if in_hounsfield_units(volume) else "")
-        speed = self.window_.speed
-        self.iso.slider.sliderPressed.connect(speed.begin)
-        self.iso.slider.sliderReleased.connect(speed.end)
-        with QtCore.QSignalBlocker(self.preset):
-            self.preset.setCurrentText(self.window_.preset_name)
+        self.iso.set_range(lo, hi, self.unit)
+        with QtCore.QSignalBlocker(self.field):
+            self.field.setRange(lo, hi)
+            self.field.setSuffix(f" {self.unit}" if self.unit else "")
         self.follow()
 
-    # -- widgets -> scene ----------------------------------------------------------------
     def _set_iso(self, value: float) -> None:
         self.scene.focus.iso = value
 
-    def _set_shading(self, name: str) -> None:
-        self.scene.focus.shading = name
-
-    def _set_line_kind(self, kind: str):
-        def set_kind(on: bool) -> None:
-            setattr(self.scene.lines, kind, on)
-
-        return set_kind
-
-    def _set_style(self, name: str) -> None:
-        apply_style(self.scene, name)
-
-    def _set_preset(self, name: str) -> None:
-        """Take the preset's look, fitted to the scan; the view, the line choices, the speed
-        settings, the lighting and the style stay."""
-        chosen = initial_scene(self.window_.volume, name)
-        chosen.lines = Lines.from_dict(self.scene.lines.to_dict())
-        chosen.time_critical = TimeCritical.from_dict(self.scene.time_critical.to_dict())
-        chosen.adaptive = Adaptive.from_dict(self.scene.adaptive.to_dict())
-        chosen.lighting = Lighting.from_dict(self.scene.lighting.to_dict())
-        chosen.style = Style.from_dict(self.scene.style.to_dict())
-        self.window_.preset_name = name
-        self.scene.update_from(chosen, keep_camera=True)
-
-    # -- scene -> widgets ----------------------------------------------------------------
     def _scene_changed(self, path: str) -> None:
-        if path in ("", "focus", "style", "lines") or path.startswith(("focus.", "style.name", "lines.")):
+        if path in ("", "focus") or path == "focus.iso":
             self.follow()
 
     def follow(self) -> None:
-        """Show the scene's focus, style and line choices."""
-        scene = self.scene
-        self.iso.set_value(scene.focus.iso)
-        for box, text in ((self.shading, scene.focus.shading), (self.style, scene.style.name)):
-            with QtCore.QSignalBlocker(box):
-                box.setCurrentText(text)
-        for box, on in ((self.contours, scene.lines.contours), (self.suggestive, scene.lines.suggestive)):
-            with QtCore.QSignalBlocker(box):
-                box.setChecked(on)
+        """Show the scene's isovalue in the marker, the slider and the field."""
+        iso = self.scene.focus.iso
+        self.plot.set_value(iso)
+        self.iso.set_value(iso)
+        with QtCore.QSignalBlocker(self.field):
+            self.field.setValue(iso)
 
     def close_panel(self) -> None:
         self._unobserve()
+        self.form.close_form()

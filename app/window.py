@@ -24,6 +24,7 @@ from fcvr_vtk.scene import Scene
 
 from .banner import Banner
 from .dock_panels import PANELS, Area
+from .export_dialogs import install_exports
 from .interaction_speed import InteractionSpeed
 from .line_follow import LineFollower
 
@@ -95,6 +96,7 @@ class MainWindow(QtWidgets.QMainWindow):
 
         self._menus: dict[str, QtWidgets.QMenu] = {}
         self._build_menus()
+        install_exports(self)
         self.docks: dict[str, QtWidgets.QDockWidget] = {}
         self._panels: list[QtWidgets.QWidget] = []
         for spec in PANELS:

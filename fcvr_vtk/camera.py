@@ -17,7 +17,9 @@ import math
 
 import numpy as np
 
-__all__ = ["Camera", "ViewGeometry", "view_geometry", "volume_view", "to_vtk_camera"]
+__all__ = [
+    "Camera", "ViewGeometry", "view_geometry", "volume_view", "to_vtk_camera", "from_vtk_camera"
+]
 
 VIEW_ANGLE_DEG = 30.0
 
@@ -136,3 +138,16 @@ def to_vtk_camera(geometry: ViewGeometry, vtk_camera=None):
     vtk_camera.SetParallelScale(geometry.parallel_scale)
     vtk_camera.SetParallelProjection(geometry.parallel)
     return vtk_camera
+
+
+def from_vtk_camera(vtk_camera) -> ViewGeometry:
+    """The :class:`ViewGeometry` of a ``vtkCamera`` (the inverse of :func:`to_vtk_camera`):
+    the desktop view as the mouse left it, for an export."""
+    return ViewGeometry(
+        position=np.array(vtk_camera.GetPosition(), float),
+        focal_point=np.array(vtk_camera.GetFocalPoint(), float),
+        view_up=np.array(vtk_camera.GetViewUp(), float),
+        view_angle=float(vtk_camera.GetViewAngle()),
+        parallel_scale=float(vtk_camera.GetParallelScale()),
+        parallel=bool(vtk_camera.GetParallelProjection()),
+    )

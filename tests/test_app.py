@@ -60,7 +60,7 @@ def test_scene_changes_from_the_console_reach_the_widgets(window):
     window.scene.focus.iso = 500.0
     assert abs(window.panel("Focus").iso.value() - 500.0) < (np.ptp(window.volume.value_range) / 900)
     window.scene.focus.shading = "cel"
-    assert window.panel("Focus").shading.currentText() == "cel"
+    assert window.panel("Focus").form.widget("focus", "shading").currentText() == "cel"
 
 
 def test_title_names_no_file_or_patient(window):
@@ -82,7 +82,7 @@ def test_open_without_display_renders_a_png(tmp_path):
 
 def test_lines_follow_the_camera(window, qtbot):
     window.scene.focus.iso = 300.0
-    window.panel("Focus").contours.setChecked(True)
+    window.panel("Lines & styles").form.widget("lines", "contours").setChecked(True)
     assert window.scene.lines.contours
     # the isosurface is built on a worker thread; the window stays live meanwhile
     qtbot.waitUntil(lambda: window.lines.current is not None, timeout=30_000)
@@ -99,7 +99,7 @@ def test_lines_follow_the_camera(window, qtbot):
     still = window.lines.current
     assert moving is not first and still is not moving
     assert not np.allclose(first.bounds, still.bounds), "the lines did not follow the camera"
-    window.panel("Focus").contours.setChecked(False)
+    window.panel("Lines & styles").form.widget("lines", "contours").setChecked(False)
     assert window.lines.current is None
 
 
@@ -118,7 +118,7 @@ def test_a_preset_chosen_in_the_window_is_fitted_to_the_scan(window):
     from fcvr_vtk.initial_scene import initial_scene
     from fcvr_vtk.scene import Scene
 
-    window.panel("Focus").preset.setCurrentText("mr-head")
+    window.panel("Context").preset.setCurrentText("mr-head")
     fitted = initial_scene(window.volume, "mr-head").focus.iso
     assert window.scene.focus.iso == fitted != Scene.from_preset("mr-head").focus.iso
 
@@ -129,7 +129,7 @@ def test_the_preset_chooser_shows_the_scene_preset(qtbot, sample_volume):
 
     w = MainWindow(sample_volume, initial_scene(sample_volume, "ct-skin"), preset="ct-skin")
     qtbot.addWidget(w)
-    assert w.panel("Focus").preset.currentText() == "ct-skin" and w.scene.focus.iso == -400.0
+    assert w.panel("Context").preset.currentText() == "ct-skin" and w.scene.focus.iso == -400.0
 
 
 @pytest.mark.parametrize("offset, modality, unit", [(0, "", "HU"), (1024, "CT", "")])
@@ -151,16 +151,16 @@ def test_a_replaced_focus_section_reaches_the_widgets(window):
 
     window.scene.focus = Focus(iso=700.0, shading="tone")
     assert abs(window.panel("Focus").iso.value() - 700.0) < (np.ptp(window.volume.value_range) / 900)
-    assert window.panel("Focus").shading.currentText() == "tone"
+    assert window.panel("Focus").form.widget("focus", "shading").currentText() == "tone"
 
 
 def test_choosing_a_preset_keeps_the_view_and_the_line_choices(window):
     window.scene.camera.azimuth = 35.0
-    window.panel("Focus").contours.setChecked(True)
-    window.panel("Focus").preset.setCurrentText("ct-skin")
+    window.panel("Lines & styles").form.widget("lines", "contours").setChecked(True)
+    window.panel("Context").preset.setCurrentText("ct-skin")
     assert window.scene.focus.opacity < 1.0, "the ct-skin preset was not applied"
     assert window.scene.camera.azimuth == 35.0 and window.scene.lines.contours
-    assert window.panel("Focus").contours.isChecked()
+    assert window.panel("Lines & styles").form.widget("lines", "contours").isChecked()
 
 
 def _renders(window):
@@ -311,22 +311,22 @@ def test_lines_of_a_large_surface_are_extracted_off_the_gui_thread(window, qtbot
 
 def test_the_style_chooser_styles_the_view(window):
     """Two styles chosen in the window give different frames (every frame is styled)."""
-    window.panel("Focus").style.setCurrentText("No style")
+    window.panel("Lines & styles").style.setCurrentText("No style")
     plain = _frame(window)
-    window.panel("Focus").style.setCurrentText("Canny")
+    window.panel("Lines & styles").style.setCurrentText("Canny")
     assert window.scene.style.edges == "canny" and window.scene.style.name == "Canny"
     canny = _frame(window)
-    window.panel("Focus").style.setCurrentText("Saturation variation")
+    window.panel("Lines & styles").style.setCurrentText("Saturation variation")
     grey = _frame(window)
     changed = lambda a, b: np.mean(np.abs(a - b).max(axis=-1) > 24)  # noqa: E731
     assert changed(plain, canny) > 0.005 and changed(canny, grey) > 0.005
     # lines are drawn darker than the surface they mark
     assert canny.sum(axis=-1).mean() < plain.sum(axis=-1).mean()
     window.scene.style.name = "Kuwahara"  # from the console: the chooser follows
-    assert window.panel("Focus").style.currentText() == "Kuwahara"
+    assert window.panel("Lines & styles").style.currentText() == "Kuwahara"
 
 
 def test_choosing_a_preset_keeps_the_style(window):
-    window.panel("Focus").style.setCurrentText("DoG")
-    window.panel("Focus").preset.setCurrentText("ct-skin")
+    window.panel("Lines & styles").style.setCurrentText("DoG")
+    window.panel("Context").preset.setCurrentText("ct-skin")
     assert window.scene.style.name == "DoG" and window.scene.style.edges == "dog"

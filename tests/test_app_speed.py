@@ -32,7 +32,7 @@ def _window(qtbot):
 
 def test_adaptive_sampling_and_its_rate_view_in_the_window(qtbot):
     w = _window(qtbot)
-    w.panel("Performance").adaptive.setChecked(True)
+    w.panel("Performance").form.widget("adaptive", "enabled").setChecked(True)
     assert w.scene.adaptive.enabled
     w.view.render()
     w.view.render()  # samples from the first frame's map
@@ -43,13 +43,13 @@ def test_adaptive_sampling_and_its_rate_view_in_the_window(qtbot):
     blue = (shot[..., 2] > 200) & (shot[..., 0] < 60) & (shot[..., 1] < 60)
     assert red.mean() > 0.01 and blue.mean() > 0.01, "the rate view shows no high and low rays"
     w.panel("Performance").show_rate.setChecked(False)
-    w.panel("Performance").adaptive.setChecked(False)
+    w.panel("Performance").form.widget("adaptive", "enabled").setChecked(False)
     assert not w.scene.adaptive.enabled
 
 
 def test_a_drag_with_slow_frames_coarsens_then_a_still_frame_restores_quality(qtbot):
     w = _window(qtbot)
-    w.panel("Performance").target_fps.setValue(12.0)
+    w.panel("Performance").form.widget("time_critical", "target_fps").setValue(12.0)
     assert w.scene.time_critical.target_fps == 12.0
 
     fcv, keeper = w.handle.focus_context, w.speed.keeper
@@ -77,10 +77,10 @@ def test_a_drag_with_slow_frames_coarsens_then_a_still_frame_restores_quality(qt
         seen.append((fcv.step_scale, fcv.mapper.GetImageSampleDistance()))
     assert max(s for s, _ in seen) * base == pytest.approx(w.scene.time_critical.coarsest_step)
     assert max(d for _, d in seen) > 1.0, "the resolution never dropped"
-    readout = w.panel("Performance").readout.text()
+    readout = w.panel("Performance").state.text()
     assert "Interactive:" in readout and "resolution" in readout
     seconds, _ = keeper.last
     assert abs(1.0 / seconds - 12.0) <= 1.2, "the target was not held"
     style.InvokeEvent("EndInteractionEvent")
-    qtbot.waitUntil(lambda: w.panel("Performance").readout.text().startswith("Still"), timeout=5_000)
+    qtbot.waitUntil(lambda: w.panel("Performance").state.text().startswith("Still"), timeout=5_000)
     assert frames[-1] == (1.0, 1.0), "the last frame drawn is not a full-quality one"

@@ -14,8 +14,10 @@ from ..errors import FcvrError
 from ..initial_scene import initial_scene
 from ..scene import SHADING_MODELS, Adaptive, Focus, Sampling, Scene, SceneCamera
 from ..styles import apply_style, describe_style, style_names
+from ..export import OUTPUT_SUFFIXES, check_turntable_output
 from .lighting_args import add_lighting_arguments, apply_lighting
 from .output import check_output, write_output
+from .progress import terminal_progress
 from .report import add_report_arguments, input_record
 from .source import add_source_arguments, load_source, source_path
 from .values import scene_value
@@ -95,6 +97,21 @@ def add_parser(sub) -> argparse.ArgumentParser:
         "--list-styles", action="store_true", help="print the styles, one per line, name first"
     )
     p.add_argument("--scene", type=Path, metavar="FILE", help="a scene JSON file to start from")
+    p.add_argument(
+        "--turntable",
+        type=int,
+        metavar="N",
+        help="a 360-degree turn about the superior axis in N frames: -o OUT.mp4 or OUT.gif "
+        "(an animation), or OUT.png (OUT_0000.png, OUT_0001.png...)",
+    )
+    p.add_argument(
+        "--fps", type=float, default=24.0, metavar="F", help="turntable: frames per second (24)"
+    )
+    p.add_argument(
+        "--transparent",
+        action="store_true",
+        help="a transparent background (PNG with alpha) instead of black",
+    )
     p.add_argument("-o", "--output", type=Path, metavar="OUT.png")
     add_report_arguments(p, "parameters and timings")
     return p
@@ -156,6 +173,12 @@ def _check_output(args: argparse.Namespace) -> tuple[int, int]:
     width, height = args.size
     if not (16 <= width <= 8192 and 16 <= height <= 8192):
         raise FcvrError(f"--size must be between 16 and 8192 pixels, got {width} {height}")
+    if args.turntable is not None:
+        if args.adaptive or args.diagnostics is not None or args.report is not None:
+            raise FcvrError("--turntable takes no --adaptive, --diagnostics or --report")
+        check_turntable_output(args.output, args.turntable, (width, height), args.transparent)
+        check_output(args.output, OUTPUT_SUFFIXES)
+        return width, height
     check_output(args.output, (".png",))
     check_output(args.report, flag="--report")
     if args.diagnostics is not None and not args.diagnostics.is_dir():
@@ -166,6 +189,21 @@ def _check_output(args: argparse.Namespace) -> tuple[int, int]:
 def _write(path: Path, write: Callable[[Path], None]) -> None:
     write_output(path, write)
     print(f"fcvr render: wrote {path}")
+
+
+def _turntable(args: argparse.Namespace, volume, scene: Scene, size: tuple[int, int]) -> int:
+    from ..export import Turntable
+
+    bar = terminal_progress()
+    turntable = Turntable(
+        volume, scene, args.output, args.turntable, size, fps=args.fps, transparent=args.transparent
+    )
+    written = turntable.run(None if bar is None else lambda done, total: bar(done, total, "turn"))
+    for warning in turntable.images.warnings:
+        print(f"fcvr render: warning: {warning}", file=sys.stderr)
+    shown = f"{written[0]} ... {written[-1].name}" if len(written) > 1 else f"{written[0]}"
+    print(f"fcvr render: wrote {shown}")
+    return 0
 
 
 def run(args: argparse.Namespace) -> int:
@@ -182,6 +220,8 @@ def run(args: argparse.Namespace) -> int:
     from_file = None if args.scene is None else Scene.from_file(args.scene)  # before the load
     volume = load_source(args, "render")
     scene = _scene(args, volume, from_file)
+    if args.turntable is not None:
+        return _turntable(args, volume, scene, (width, height))
     adaptive = None
     with OffscreenRenderer(volume, scene, (width, height)) as renderer:
         renderer.set_lines(scene_lines(volume, scene))
@@ -193,6 +233,7 @@ def run(args: argparse.Namespace) -> int:
         else:
             result = renderer.render(layers=False)
         frames = renderer.time_frames(TIMED_FRAMES)
+
     log.info(
         "focus iso %g, %s shading; first frame %.3f s (with the shader build), median of %d "
         "frames %.3f s",
@@ -204,7 +245,14 @@ def run(args: argparse.Namespace) -> int:
     )
     for warning in result.warnings:
         print(f"fcvr render: warning: {warning}", file=sys.stderr)
-    _write(args.output, result.save)
+    save = result.save
+    if args.transparent:
+        from ..export import straight_alpha
+        from ..render.layers import write_png
+
+        image = straight_alpha(result.rgba)
+        save = lambda path: write_png(path, image)  # noqa: E731
+    _write(args.output, save)
     if adaptive is not None and args.diagnostics is not None:
         from ..render.adaptive_check import diagnostic_images
         from ..render.layers import write_png

@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .. import offscreen
+from ..camera import ViewGeometry
 from ..scene import Scene
 from ..volume_input import VolumeLike, as_volume
 from . import shader_assembly as sa
@@ -38,7 +39,7 @@ from .time_critical import TimeCriticalKeeper
 from .scene_lines import scene_lines
 from .style_pass import StylePass
 from .upload import texture_bytes
-from .view import apply_camera
+from .view import apply_camera, apply_view
 
 if TYPE_CHECKING:
     from vtkmodules.vtkCommonDataModel import vtkPolyData
@@ -103,6 +104,9 @@ class OffscreenRenderer(SceneHolder):
         self.overlay.attach(self.window, self.renderer)
         self.style_pass = StylePass(self.focus_context, self.window, self.renderer)
         self.first_frame_s: float | None = None
+        #: a concrete view to render instead of ``scene.camera``'s (e.g. the desktop view as
+        #: the mouse left it, for a screenshot); None follows the scene
+        self.view_override: ViewGeometry | None = None
         self.view = apply_camera(self.renderer, volume, self.scene.camera)
         self.adaptive = AdaptiveSampling(self.focus_context, self.window, self.renderer)
         self.keeper: TimeCriticalKeeper | None = None
@@ -123,7 +127,10 @@ class OffscreenRenderer(SceneHolder):
             self.keeper = TimeCriticalKeeper(self.focus_context, self.window)
         self.overlay.apply_style(self.scene.lines)
         self.style_pass.update()
-        self.view = apply_camera(self.renderer, self.volume, self.scene.camera)
+        if self.view_override is None:
+            self.view = apply_camera(self.renderer, self.volume, self.scene.camera)
+        else:
+            self.view = apply_view(self.renderer, self.view_override)
         t0 = time.perf_counter()
         self.window.Render()
         if self.focus_context.check_compile():

@@ -1,0 +1,193 @@
+"""Export from the window: a screenshot (PNG at a chosen size, optionally with a transparent
+background) and a turntable (PNG sequence, MP4 or GIF) with a progress bar and cancel.
+
+Both render the scene offscreen with :mod:`fcvr_vtk.export` from the view as the mouse left it
+(so the picture has the scene's style and lines at any size, not the window's pixels). The
+turntable is rendered one frame per turn of the event loop: the progress dialog stays live and
+its Cancel removes what was written.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from PySide6 import QtCore, QtGui, QtWidgets
+
+import fcvr_vtk
+from fcvr_vtk.camera import from_vtk_camera
+from fcvr_vtk.errors import FcvrError
+from fcvr_vtk.export import Turntable, save_screenshot
+from fcvr_vtk.scene import Scene
+
+__all__ = ["ExportOptions", "export_screenshot", "export_turntable", "TurntableRun", "install_exports"]
+
+
+class ExportOptions(QtWidgets.QDialog):
+    """File name, size, transparency (and for a turntable frames and frame rate)."""
+
+    def __init__(self, parent, title: str, size: tuple[int, int], *, turntable: bool) -> None:
+        super().__init__(parent)
+        self.setWindowTitle(title)
+        self.turntable = turntable
+        self.path = QtWidgets.QLineEdit(str(Path.cwd() / ("turntable.mp4" if turntable else "screenshot.png")))
+        browse = QtWidgets.QPushButton("Browse…")
+        browse.clicked.connect(self._browse)
+        row = QtWidgets.QHBoxLayout()
+        row.addWidget(self.path, 1)
+        row.addWidget(browse)
+        self.width_ = QtWidgets.QSpinBox()
+        self.height_ = QtWidgets.QSpinBox()
+        for box, value in ((self.width_, size[0]), (self.height_, size[1])):
+            box.setRange(16, 8192)
+            box.setSuffix(" px")
+            box.setValue(value - value % 2)  # even: what an MP4 needs
+        self.transparent = QtWidgets.QCheckBox("Transparent background (PNG)")
+        form = QtWidgets.QFormLayout(self)
+        form.addRow("File", row)
+        form.addRow("Width", self.width_)
+        form.addRow("Height", self.height_)
+        self.frames = QtWidgets.QSpinBox()
+        self.frames.setRange(1, 3600)
+        self.frames.setValue(72)
+        self.fps = QtWidgets.QDoubleSpinBox()
+        self.fps.setRange(0.1, 120.0)
+        self.fps.setValue(24.0)
+        self.fps.setSuffix(" fps")
+        if turntable:
+            form.addRow("Frames per turn", self.frames)
+            form.addRow("Frame rate", self.fps)
+        form.addRow("", self.transparent)
+        buttons = QtWidgets.QDialogButtonBox(
+            QtWidgets.QDialogButtonBox.StandardButton.Ok | QtWidgets.QDialogButtonBox.StandardButton.Cancel
+        )
+        buttons.accepted.connect(self.accept)
+        buttons.rejected.connect(self.reject)
+        form.addRow(buttons)
+
+    def _browse(self) -> None:
+        filters = "MP4 video (*.mp4);;GIF animation (*.gif);;PNG sequence (*.png)" if self.turntable else "PNG image (*.png)"
+        name, _ = QtWidgets.QFileDialog.getSaveFileName(self, self.windowTitle(), self.path.text(), filters)
+        if name:
+            self.path.setText(name)
+
+    @property
+    def size_(self) -> tuple[int, int]:
+        return self.width_.value(), self.height_.value()
+
+
+def _view_of(plotter):
+    return from_vtk_camera(plotter.renderer.GetActiveCamera())
+
+
+def _window_size(plotter) -> tuple[int, int]:
+    w, h = plotter.ren_win.GetSize()
+    return max(int(w), 16), max(int(h), 16)
+
+
+def export_screenshot(parent, volume: fcvr_vtk.Volume, scene: Scene, plotter) -> Path | None:
+    """Ask for the options, then write the screenshot; errors are shown, not raised."""
+    options = ExportOptions(parent, "Export screenshot", _window_size(plotter), turntable=False)
+    if options.exec() != QtWidgets.QDialog.DialogCode.Accepted:
+        return None
+    try:
+        with _busy():
+            return save_screenshot(
+                volume, scene, Path(options.path.text()), options.size_,
+                view=_view_of(plotter), transparent=options.transparent.isChecked(),
+            )
+    except FcvrError as exc:
+        QtWidgets.QMessageBox.warning(parent, "Export screenshot", str(exc))
+        return None
+
+
+def export_turntable(parent, volume: fcvr_vtk.Volume, scene: Scene, plotter) -> TurntableRun | None:
+    """Ask for the options, then start the turntable (see :class:`TurntableRun`)."""
+    options = ExportOptions(parent, "Export turntable", _window_size(plotter), turntable=True)
+    if options.exec() != QtWidgets.QDialog.DialogCode.Accepted:
+        return None
+    try:
+        turntable = Turntable(
+            volume, scene, Path(options.path.text()), options.frames.value(), options.size_,
+            fps=options.fps.value(), transparent=options.transparent.isChecked(),
+            view=_view_of(plotter),
+        )
+    except FcvrError as exc:
+        QtWidgets.QMessageBox.warning(parent, "Export turntable", str(exc))
+        return None
+    run = TurntableRun(parent, turntable)
+    run.start()
+    return run
+
+
+class _busy:
+    def __enter__(self) -> None:
+        QtWidgets.QApplication.setOverrideCursor(QtCore.Qt.CursorShape.WaitCursor)
+
+    def __exit__(self, *exc) -> None:
+        QtWidgets.QApplication.restoreOverrideCursor()
+
+
+class TurntableRun(QtCore.QObject):
+    """Renders ``turntable`` frame by frame under a progress dialog; ``finished`` gives the
+    written files (an empty list when cancelled or failed; ``error`` holds the message)."""
+
+    finished = QtCore.Signal(list)
+
+    def __init__(self, parent, turntable: Turntable) -> None:
+        super().__init__(parent)
+        self.turntable = turntable
+        self.error = ""
+        self.written: list[Path] | None = None
+        self.progress = QtWidgets.QProgressDialog(
+            f"Rendering {turntable.path.name}…", "Cancel", 0, len(turntable), parent
+        )
+        self.progress.setWindowTitle("Export turntable")
+        self.progress.setMinimumDuration(0)
+        self.progress.setWindowModality(QtCore.Qt.WindowModality.WindowModal)
+        self.progress.canceled.connect(self.cancel)
+        self._timer = QtCore.QTimer(self, interval=0)
+        self._timer.timeout.connect(self._next)
+
+    def start(self) -> None:
+        self.progress.setValue(0)
+        self._timer.start()
+
+    def _next(self) -> None:
+        tt = self.turntable
+        try:
+            tt.step()
+            self.progress.setValue(tt.done)
+            if tt.done == len(tt):
+                self._end(tt.finish())
+        except FcvrError as exc:
+            self.error = str(exc)
+            tt.cancel()
+            self._end([])
+            QtWidgets.QMessageBox.warning(self.parent(), "Export turntable", self.error)
+
+    def cancel(self) -> None:
+        if self.written is None:
+            self.turntable.cancel()
+            self._end([])
+
+    def _end(self, written: list[Path]) -> None:
+        self._timer.stop()
+        self.written = written
+        with QtCore.QSignalBlocker(self.progress):
+            self.progress.close()
+        self.finished.emit(written)
+
+
+def install_exports(window) -> None:
+    """File → Export screenshot… / Export turntable… in ``window`` (a MainWindow: its
+    ``volume``, ``scene`` and ``view`` at the time of the click)."""
+    for text, shortcut, export in (
+        ("Export &screenshot…", "Ctrl+Shift+S", export_screenshot),
+        ("Export &turntable…", "Ctrl+Shift+T", export_turntable),
+    ):
+        action = QtGui.QAction(text, window)
+        action.setShortcut(shortcut)
+        action.triggered.connect(
+            lambda _=False, export=export: export(window, window.volume, window.scene, window.view)
+        )
+        window.add_export_action(action)

@@ -1,0 +1,71 @@
+"""The histogram of a scan's values, in data units, for the isovalue and transfer-function
+editors.
+
+Every finite voxel counts (no sub-sampling: a thin structure, a few thousand voxels of bone or
+contrast, must show); the array is read in slabs so that a large scan needs no full-size
+temporary. Integer data with fewer distinct values than bins gets one bin per value, centred on
+it (an 8-bit scan's 256 values are 256 bins), so no bin mixes two values.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from .volume import Volume
+
+__all__ = ["Histogram", "value_histogram", "DEFAULT_BINS"]
+
+DEFAULT_BINS = 256
+#: voxels per slab read at once
+_CHUNK = 1 << 22
+
+
+@dataclasses.dataclass(frozen=True)
+class Histogram:
+    """Counts of voxel values: ``counts[i]`` values in ``[edges[i], edges[i + 1])`` (the last
+    bin includes its upper edge)."""
+
+    edges: np.ndarray  # float64 (bins + 1,), data units
+    counts: np.ndarray  # int64 (bins,)
+
+    @property
+    def centers(self) -> np.ndarray:
+        return 0.5 * (self.edges[:-1] + self.edges[1:])
+
+    @property
+    def log_counts(self) -> np.ndarray:
+        """``log10(1 + counts)``: air and soft tissue fill millions of voxels, bone thousands;
+        on a log scale both show."""
+        return np.log10(1.0 + self.counts)
+
+    @property
+    def total(self) -> int:
+        return int(self.counts.sum())
+
+
+def _edges(volume: Volume, low: float, high: float, bins: int) -> np.ndarray:
+    if volume.dtype.kind in "iub" and high - low + 1 <= bins:
+        return np.arange(low - 0.5, high + 1.0, 1.0)
+    if high <= low:
+        return np.array([low - 0.5, low + 0.5])
+    return np.linspace(low, high, bins + 1)
+
+
+def value_histogram(volume: Volume, bins: int = DEFAULT_BINS) -> Histogram:
+    """The histogram of ``volume``'s finite values over its value range (see the module doc)."""
+    if bins < 1:
+        raise ValueError(f"bins must be >= 1, got {bins}")
+    low, high = (float(v) for v in volume.value_range)
+    if not (np.isfinite(low) and np.isfinite(high)):  # no finite voxel: one empty bin
+        return Histogram(edges=np.array([0.0, 1.0]), counts=np.zeros(1, np.int64))
+    edges = _edges(volume, low, high, bins)
+    counts = np.zeros(len(edges) - 1, np.int64)
+    flat = volume.array.reshape(-1)
+    for start in range(0, flat.size, _CHUNK):
+        chunk = flat[start : start + _CHUNK]
+        if chunk.dtype.kind == "f":
+            chunk = chunk[np.isfinite(chunk)]
+        counts += np.histogram(chunk, bins=edges)[0]
+    return Histogram(edges=edges, counts=counts)
