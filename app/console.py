@@ -38,36 +38,52 @@ def console_namespace(scene, volume, plotter, handle) -> dict[str, Any]:
 
 
 class PythonConsole(QtWidgets.QWidget):
-    """The console widget; :meth:`execute` runs code as if typed (for tests and scripts)."""
+    """The console widget. The kernel starts when the console is first shown or used (a
+    window whose console stays closed runs none); :meth:`execute` runs code as if typed."""
 
     def __init__(self, namespace: dict[str, Any], parent=None) -> None:
         super().__init__(parent)
+        self._initial = namespace
+        self.kernel_manager = self.client = self.widget = None
+        self.setLayout(QtWidgets.QVBoxLayout())
+        self.layout().setContentsMargins(0, 0, 0, 0)
+
+    def start(self) -> None:
+        """Start the kernel and the console widget (once)."""
+        if self.widget is not None:
+            return
         from qtconsole.inprocess import QtInProcessKernelManager
         from qtconsole.rich_jupyter_widget import RichJupyterWidget
 
         self.kernel_manager = QtInProcessKernelManager()
         self.kernel_manager.start_kernel(show_banner=False)
-        self.kernel = self.kernel_manager.kernel
-        self.kernel.gui = "qt"
-        self.kernel.shell.push(namespace)
+        kernel = self.kernel_manager.kernel
+        kernel.gui = "qt"
+        kernel.shell.push(self._initial)
         self.client = self.kernel_manager.client()
         self.client.start_channels()
         self.widget = RichJupyterWidget()
         self.widget.banner = BANNER
         self.widget.kernel_manager = self.kernel_manager
         self.widget.kernel_client = self.client
-        layout = QtWidgets.QVBoxLayout(self)
-        layout.setContentsMargins(0, 0, 0, 0)
-        layout.addWidget(self.widget)
+        self.layout().addWidget(self.widget)
+
+    def showEvent(self, event) -> None:  # noqa: N802 (Qt name)
+        self.start()
+        super().showEvent(event)
 
     @property
     def namespace(self) -> dict[str, Any]:
-        return self.kernel.shell.user_ns
+        """The console's variables (before the kernel starts: the ones it will start with)."""
+        return self._initial if self.kernel_manager is None else self.kernel_manager.kernel.shell.user_ns
 
     def execute(self, source: str) -> None:
         """Run ``source`` in the console, shown as input."""
+        self.start()
         self.widget.execute(source)
 
     def close_panel(self) -> None:
-        self.client.stop_channels()
-        self.kernel_manager.shutdown_kernel()
+        if self.kernel_manager is not None:
+            self.client.stop_channels()
+            self.kernel_manager.shutdown_kernel()
+            self.kernel_manager = None

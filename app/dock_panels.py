@@ -26,6 +26,7 @@ class PanelSpec:
     factory: Callable[..., QtWidgets.QWidget]
     area: Area = Area.RightDockWidgetArea
     tab: bool = False
+    hidden: bool = False  # starts closed (View → Panels opens it)
 
 
 class WindowDrags:
@@ -104,5 +105,5 @@ PANELS: list[PanelSpec] = [
     PanelSpec("Lines & styles", _styles, tab=True),
     PanelSpec("Lighting", _lighting, tab=True),
     PanelSpec("Performance", _performance, tab=True),
-    PanelSpec("Python console", _console, Area.BottomDockWidgetArea),
+    PanelSpec("Python console", _console, Area.BottomDockWidgetArea, hidden=True),
 ]

@@ -100,7 +100,8 @@ class MainWindow(QtWidgets.QMainWindow):
         self.docks: dict[str, QtWidgets.QDockWidget] = {}
         self._panels: list[QtWidgets.QWidget] = []
         for spec in PANELS:
-            self.add_panel(spec.title, spec.factory(self), spec.area, tab=spec.tab)
+            dock = self.add_panel(spec.title, spec.factory(self), spec.area, tab=spec.tab)
+            dock.setVisible(not spec.hidden)
         self._default_layout = self.saveState(LAYOUT_VERSION)
         self._restore_layout()
 

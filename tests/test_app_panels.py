@@ -14,25 +14,7 @@ if not os.environ.get("DISPLAY"):
     pytest.skip("needs an X display (make test runs under Xvfb)", allow_module_level=True)
 
 
-@pytest.fixture(scope="module")
-def sample_volume():
-    from fcvr_vtk.io import load
-    from fcvr_vtk.samples import sample_path
-
-    return load(sample_path("ct-abdomen"))
-
-
-@pytest.fixture
-def window(qtbot, sample_volume):
-    from fcvr_app.window import MainWindow
-    from fcvr_vtk.initial_scene import initial_scene
-
-    w = MainWindow(sample_volume, initial_scene(sample_volume, sample="ct-abdomen"))
-    w.resize(400, 300)
-    qtbot.addWidget(w)
-    w.show()
-    qtbot.waitExposed(w)
-    return w
+from test_app import sample_volume, window  # noqa: E402, F401  (the window fixtures)
 
 
 def _frame(window) -> np.ndarray:
