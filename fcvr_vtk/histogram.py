@@ -45,27 +45,46 @@ class Histogram:
         return int(self.counts.sum())
 
 
-def _edges(volume: Volume, low: float, high: float, bins: int) -> np.ndarray:
-    if volume.dtype.kind in "iub" and high - low + 1 <= bins:
-        return np.arange(low - 0.5, high + 1.0, 1.0)
-    if high <= low:
-        return np.array([low - 0.5, low + 0.5])
-    return np.linspace(low, high, bins + 1)
+#: integer data spanning at most this many values is counted per value, then binned
+_PER_VALUE_SPAN = 1 << 20
 
 
 def value_histogram(volume: Volume, bins: int = DEFAULT_BINS) -> Histogram:
-    """The histogram of ``volume``'s finite values over its value range (see the module doc)."""
+    """The histogram of ``volume``'s finite values over its value range (see the module doc).
+
+    Integer data is counted per value with ``bincount`` and the values then put in their bins
+    (``searchsorted`` on the edges, as numpy bins); float data takes numpy's uniform-bin path (an
+    index computed per voxel). Passing numpy an array of edges would sort every slab instead,
+    ten times slower on a CT.
+    """
     if bins < 1:
         raise ValueError(f"bins must be >= 1, got {bins}")
     low, high = (float(v) for v in volume.value_range)
     if not (np.isfinite(low) and np.isfinite(high)):  # no finite voxel: one empty bin
         return Histogram(edges=np.array([0.0, 1.0]), counts=np.zeros(1, np.int64))
-    edges = _edges(volume, low, high, bins)
-    counts = np.zeros(len(edges) - 1, np.int64)
+    integers = volume.dtype.kind in "iub"
+    if integers and high - low + 1 <= bins:
+        edges = np.arange(low - 0.5, high + 1.0, 1.0)
+    elif high <= low:
+        edges = np.array([low - 0.5, low + 0.5])
+    else:
+        edges = np.linspace(low, high, bins + 1)
+    n = len(edges) - 1
     flat = volume.array.reshape(-1)
-    for start in range(0, flat.size, _CHUNK):
-        chunk = flat[start : start + _CHUNK]
+    chunks = (flat[start : start + _CHUNK] for start in range(0, flat.size, _CHUNK))
+    if integers and high - low < _PER_VALUE_SPAN:
+        span = int(high - low) + 1
+        per_value = np.zeros(span, np.int64)
+        for chunk in chunks:
+            per_value += np.bincount(chunk.astype(np.int64) - int(low), minlength=span)
+        values = low + np.arange(span, dtype=np.float64)
+        index = np.clip(np.searchsorted(edges, values, side="right") - 1, 0, n - 1)
+        counts = np.zeros(n, np.int64)
+        np.add.at(counts, index, per_value)
+        return Histogram(edges=edges, counts=counts)
+    counts = np.zeros(n, np.int64)
+    for chunk in chunks:
         if chunk.dtype.kind == "f":
             chunk = chunk[np.isfinite(chunk)]
-        counts += np.histogram(chunk, bins=edges)[0]
+        counts += np.histogram(chunk, bins=n, range=(edges[0], edges[-1]))[0]
     return Histogram(edges=edges, counts=counts)

@@ -82,3 +82,11 @@ def test_remove_keeps_at_least_two_points():
     assert remove_point(POINTS, 1) == (POINTS[0], POINTS[2], POINTS[3])
     two = POINTS[:2]
     assert remove_point(two, 0) == two
+
+
+def test_wide_integer_histogram_counts_per_value_then_bins_as_numpy():
+    rng = np.random.default_rng(3)
+    a = rng.normal(0, 700, size=(12, 30, 31)).astype(np.int16)  # thousands of values, 256 bins
+    h = value_histogram(Volume.from_array(a))
+    assert len(h.counts) == 256 and h.edges[0] == a.min() and h.edges[-1] == a.max()
+    assert np.array_equal(h.counts, np.histogram(a, bins=h.edges)[0])
