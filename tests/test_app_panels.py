@@ -74,6 +74,14 @@ def test_focus_histogram_click_sets_the_isovalue(window, qtbot):
 def test_context_preset_and_shift_change_the_image(window, qtbot):
     panel = window.panel("Context")
     first = _frame(window)
+    builds = window.handle.focus_context.shader_builds
+    panel.form.widget("context", "desaturation").slider.setValue(1000)
+    assert window.scene.context.desaturation == 1.0
+    grey = _frame(window)
+    assert window.handle.focus_context.shader_builds == builds, "desaturation rebuilt the shader"
+    saturation = lambda im: float(np.mean(im.max(-1) - im.min(-1)))  # noqa: E731
+    assert saturation(grey) < 0.8 * saturation(first), "the context kept its colours"
+    window.scene.context.desaturation = 0.0
     panel.preset.setCurrentText("ct-skin")
     assert window.scene.focus.iso == -400.0
     skin = _frame(window)
