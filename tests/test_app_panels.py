@@ -74,8 +74,10 @@ def test_focus_histogram_click_sets_the_isovalue(window, qtbot):
 def test_context_preset_and_shift_change_the_image(window, qtbot):
     panel = window.panel("Context")
     first = _frame(window)
+    window.scene.context.desaturation = 0.1  # switches the desaturation code in (a rebuild)
+    _frame(window)
     builds = window.handle.focus_context.shader_builds
-    panel.form.widget("context", "desaturation").slider.setValue(1000)
+    panel.form.widget("context", "desaturation").slider.setValue(1000)  # then a uniform
     assert window.scene.context.desaturation == 1.0
     grey = _frame(window)
     assert window.handle.focus_context.shader_builds == builds, "desaturation rebuilt the shader"
