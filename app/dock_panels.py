@@ -99,6 +99,14 @@ def _console(window):
     return console
 
 
+def _region(window):
+    from .region_panel import RegionPanel
+
+    panel = RegionPanel(window.scene, window.volume, window.view)
+    window.volume_changed.connect(lambda: panel.set_volume(window.volume))
+    return panel
+
+
 PANELS: list[PanelSpec] = [
     PanelSpec("Focus", _focus),
     PanelSpec("Context", _context, tab=True),
@@ -106,4 +114,5 @@ PANELS: list[PanelSpec] = [
     PanelSpec("Lighting", _lighting, tab=True),
     PanelSpec("Performance", _performance, tab=True),
     PanelSpec("Python console", _console, Area.BottomDockWidgetArea, hidden=True),
+    PanelSpec("Region and clipping", _region, tab=True),
 ]

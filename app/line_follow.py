@@ -31,15 +31,16 @@ from PySide6 import QtCore
 from fcvr_vtk.camera import Camera, ViewGeometry
 from fcvr_vtk.lines import LineExtractor
 from fcvr_vtk.lines.warmup import warm_up
+from fcvr_vtk.region import cut_scene_lines
 
 INTERACTIVE_INTERVAL_MS = 60
 #: surfaces with more faces than this have their per-view extractions on the view worker
 WORKER_FACES = 1_000_000
 #: scene paths whose change can change the lines (colour and width only restyle them)
-_WHOLE_SECTIONS = ("", "lines", "focus", "camera")
+_WHOLE_SECTIONS = ("", "lines", "focus", "camera", "region", "clip")
 _LINE_INPUTS = (
     "lines.contours", "lines.suggestive", "lines.mode", "lines.min_",
-    "focus.iso", "focus.enabled", "camera.",
+    "focus.iso", "focus.enabled", "camera.", "region.", "clip.",
 )
 
 
@@ -172,6 +173,13 @@ class LineFollower(QtCore.QObject):
     def _show(self, polydata, render: bool) -> None:
         if polydata is None and self.current is None:
             return  # nothing drawn, nothing to clear
+        if polydata is not None:
+            # cut by the clip and the focus region as the volume is (a lens where the view is)
+            w, h = self.view.render_window.GetSize()
+            polydata = cut_scene_lines(
+                polydata, self.volume, self.view.renderer.GetActiveCamera(), self.scene.clip,
+                self.scene.region, w / max(h, 1),
+            )
         self.current = polydata
         self.handle.set_lines(polydata, render=render)
 

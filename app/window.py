@@ -31,7 +31,7 @@ from .line_follow import LineFollower
 __all__ = ["MainWindow", "safe_title", "settings"]
 
 #: the key of the saved dock layout; bump when the set of default panels changes shape
-LAYOUT_VERSION = 1
+LAYOUT_VERSION = 2
 MENUS = ("File", "View", "Help")
 
 

@@ -8,7 +8,8 @@ with a leading underscore) is private by convention and may change between versi
   :func:`scan_dicom`, :func:`sample_path`;
 - the scene: :class:`Scene` and its sections (:class:`Focus`, :class:`Context`,
   :class:`Sampling`, :class:`SceneCamera`, :class:`Lines`, :class:`TimeCritical`,
-  :class:`Adaptive`, :class:`Lighting`, :class:`Style`), :class:`Camera`,
+  :class:`Adaptive`, :class:`Lighting`, :class:`Style`, :class:`Region`, :class:`Clip`),
+  :class:`Camera`,
   :func:`initial_scene`, presets (:func:`preset_names`, :func:`describe_preset`) and styles
   (:func:`style_names`, :func:`describe_style`, :func:`apply_style`);
 - rendering: :func:`render_image` / :class:`OffscreenRenderer` (numpy images and layers),
@@ -63,6 +64,8 @@ _LAZY = {
     "Adaptive": "fcvr_vtk.scene",
     "Lighting": "fcvr_vtk.scene",
     "Style": "fcvr_vtk.scene",
+    "Region": "fcvr_vtk.scene",
+    "Clip": "fcvr_vtk.scene",
     "preset_names": "fcvr_vtk.presets",
     "describe_preset": "fcvr_vtk.presets",
     "style_names": "fcvr_vtk.styles",

@@ -1,10 +1,11 @@
 """The Scene: everything a focus + context rendering depends on, as plain observable data.
 
-A :class:`Scene` holds eight sections: ``focus`` (the isosurface), ``context`` (the volume around
+A :class:`Scene` holds eleven sections: ``focus`` (the isosurface), ``context`` (the volume around
 it), ``sampling`` (the ray step), ``camera`` (:class:`fcvr_vtk.camera.Camera`), ``lines``
 (object-space line drawings), ``time_critical`` (holding a frame rate), ``adaptive``
 (image-space adaptive sampling), ``lighting`` (the light, focus shadows, context ambient
-occlusion) and ``style`` (NPR styles). Sections are dataclasses with no VTK or Qt object inside; every
+occlusion), ``style`` (NPR styles), ``region`` (the focus region) and ``clip`` (cropping box and
+clip planes). Sections are dataclasses with no VTK or Qt object inside; every
 assignment is validated at once and raises :class:`~fcvr_vtk.errors.SceneError` naming the field.
 
 Observing changes
@@ -31,7 +32,9 @@ JSON
 (:data:`SCENE_VERSION`); unknown keys and newer versions are refused with a clear message. Older
 versions are migrated step by step (:data:`_MIGRATIONS`): version 1 kept the light in
 ``focus.light_direction``, version 2 moved it to ``lighting.direction``, version 3 added the
-``style`` section (an older scene has "No style").
+``style`` section (an older scene has "No style"), version 4 ``lines.antialias`` and
+``lines.fade``, version 5 the ``region`` (focus region) and ``clip`` (cropping box, clip planes)
+sections.
 ``Scene.from_file(path)`` reads a scene file defensively (:mod:`fcvr_vtk.json_file`: a regular
 file of at most :data:`MAX_SCENE_BYTES`, UTF-8, bounded numbers and nesting); a transfer function
 holds at most :data:`MAX_POINTS` points.
@@ -71,12 +74,16 @@ __all__ = [
     "light_direction",
     "DEFAULT_LIGHT",
     "Style",
+    "Region",
+    "Clip",
+    "REGION_KINDS",
+    "MAX_CLIP_PLANES",
     "Scene",
     "EDGE_FILTERS",
     "LINE_ORDERS",
 ]
 
-SCENE_VERSION = 4
+SCENE_VERSION = 5
 #: most points of one transfer function (colour, opacity, gradient opacity)
 MAX_POINTS = 4096
 #: largest scene file read (a scene with every list at MAX_POINTS fits well within it)
@@ -173,16 +180,22 @@ def _direction(path: str, value: Any) -> Color:
     return v  # type: ignore[return-value]
 
 
+def _rows(path: str, value: Any, limit: int, what: str, unit: str, row=tuple) -> list:
+    """The items of the list ``value`` (each made a ``row``), at most ``limit`` ``unit``."""
+    try:
+        rows = [row(p) for p in itertools.islice(value, limit + 1)]
+    except TypeError:
+        raise SceneError(f"{path} must be a list of {what}, got {value!r}") from None
+    if len(rows) > limit:
+        raise SceneError(f"{path} holds more than {limit} {unit}")
+    return rows
+
+
 def _points(width: int, lo: float = 0.0, hi: float = 1.0, what: str = ""):
     """A list of points ``(x, y1, ...)``: x any finite number (increasing), the rest in [lo, hi]."""
 
     def check(path: str, value: Any) -> tuple:
-        try:
-            rows = [tuple(p) for p in itertools.islice(value, MAX_POINTS + 1)]
-        except TypeError:
-            raise SceneError(f"{path} must be a list of {what} points, got {value!r}") from None
-        if len(rows) > MAX_POINTS:
-            raise SceneError(f"{path} holds more than {MAX_POINTS} points")
+        rows = _rows(path, value, MAX_POINTS, f"{what} points", "points")
         out = []
         for i, row in enumerate(rows):
             if len(row) != width:
@@ -780,6 +793,162 @@ class Style(_Section):
         return self.kuwahara_radius > 0 or self.saturation < 1.0
 
 
+REGION_KINDS = ("none", "sphere", "box", "mask", "lens")
+#: most clip planes besides the cropping box
+MAX_CLIP_PLANES = 4
+
+
+def _positive_vector(path: str, value: Any) -> Color:
+    v = _vector(path, value, 3, None, None)
+    for i, x in enumerate(v):
+        if not x > 0:
+            raise SceneError(f"{path}[{i}] must be > 0, got {x:g}")
+    return v  # type: ignore[return-value]
+
+
+def _point(path: str, value: Any) -> Color:
+    return _vector(path, value, 3, None, None)  # type: ignore[return-value]
+
+
+def _labels(path: str, value: Any) -> tuple[int, ...]:
+    items = _rows(path, value, 256, "integer labels", "labels", row=lambda x: x)
+    check = _integer(-(2**31), 2**31 - 1)
+    return tuple(sorted({check(f"{path}[{i}]", x) for i, x in enumerate(items)}))
+
+
+def _lens_center(path: str, value: Any) -> tuple[float, float]:
+    return _vector(path, value, 2, 0.0, 1.0)  # type: ignore[return-value]
+
+
+def _mask_path(path: str, value: Any) -> str:
+    if not isinstance(value, str):
+        raise SceneError(f"{path} must be a file path (a string), got {value!r}")
+    return value
+
+
+@dataclasses.dataclass(repr=False)
+class Region(_Section):
+    """The focus region (thesis §4.3.1.2; ClearView's lens): the focus isosurface is drawn only
+    inside it; outside, the isovalue's crossings are context like any other sample.
+
+    Attributes
+    ----------
+    kind : {"none", "sphere", "box", "mask", "lens"}
+        A feature switch (its code is absent from the shader for "none"). "sphere" and "box"
+        are in world coordinates (LPS mm, as everywhere in the API), "box" axis-aligned in
+        LPS; "mask" is a label image on the volume's grid (``mask``); "lens" a circle on the
+        screen.
+    center : (x, y, z)
+        Sphere or box centre, LPS mm.
+    radius : float > 0
+        Sphere radius, mm.
+    size : (sx, sy, sz) > 0
+        Box side lengths along L, P, S, mm.
+    mask : str
+        The label image file (any format :func:`fcvr_vtk.load` reads) on the volume's grid.
+    labels : list of int
+        The mask labels that make the region; empty: every non-zero voxel.
+    lens_center : (x, y) in [0, 1]
+        Lens centre as a fraction of the viewport, x to the right, y downwards (row 0 on top).
+    lens_radius : float in (0, 1]
+        Lens radius as a fraction of the viewport height.
+    falloff : float >= 0
+        Width of the smooth border inside the region's boundary: mm for sphere, box and mask,
+        a fraction of the lens radius for the lens. Across it the focus fades from opaque to
+        absent (its opacity times a smoothstep weight); 0 is a sharp border. A uniform.
+    context_opacity : float in [0, 1]
+        The context's opacity scale inside the region (the see-through lens: 0 hides the
+        context in the region, 1 keeps it), faded with the same weight. Below 1 it costs a
+        region test per context sample.
+    importance : bool
+        With adaptive sampling, the rays that meet the region march at the high rate.
+
+    Examples
+    --------
+    >>> scene = Scene()
+    >>> scene.region.kind = "sphere"           # a feature switch: the region's code is added
+    >>> scene.region.center = (10.0, -40.0, 25.0)
+    >>> scene.region.radius, scene.region.falloff = 30.0, 5.0   # uniforms
+    >>> Scene.from_json(scene.to_json()).region.radius
+    30.0
+    """
+
+    _section: ClassVar[str] = "region"
+
+    kind: str = dataclasses.field(default="none", metadata=_check(_choice(*REGION_KINDS)))
+    center: Color = dataclasses.field(default=(0.0, 0.0, 0.0), metadata=_check(_point))
+    radius: float = dataclasses.field(
+        default=50.0, metadata=_check(_number(0.0, 1e6, lo_open=True))
+    )
+    size: Color = dataclasses.field(default=(100.0, 100.0, 100.0), metadata=_check(_positive_vector))
+    mask: str = dataclasses.field(default="", metadata=_check(_mask_path))
+    labels: tuple = dataclasses.field(default=(), metadata=_check(_labels))
+    lens_center: tuple = dataclasses.field(default=(0.5, 0.5), metadata=_check(_lens_center))
+    lens_radius: float = dataclasses.field(
+        default=0.25, metadata=_check(_number(0.0, 1.0, lo_open=True))
+    )
+    falloff: float = dataclasses.field(default=0.0, metadata=_check(_number(0.0, 1e6)))
+    context_opacity: float = dataclasses.field(default=1.0, metadata=_check(_number(0.0, 1.0)))
+    importance: bool = dataclasses.field(default=True, metadata=_check(_flag))
+
+    @property
+    def enabled(self) -> bool:
+        return self.kind != "none"
+
+
+def _planes(path: str, value: Any) -> tuple:
+    rows = _rows(path, value, MAX_CLIP_PLANES, "planes (x, y, z, nx, ny, nz)", "planes")
+    out = []
+    for i, row in enumerate(rows):
+        v = _vector(f"{path}[{i}]", row, 6, None, None)
+        if math.hypot(*v[3:]) < 1e-9:
+            raise SceneError(f"{path}[{i}] must have a non-zero normal, got {v[3:]}")
+        out.append(v)
+    return tuple(out)
+
+
+@dataclasses.dataclass(repr=False)
+class Clip(_Section):
+    """Cropping and clipping (Slicer's ROI box, VTK's clip planes), applied alike to the
+    context, the focus, its shadows and the lines: what is cut away is not there at all.
+
+    Attributes
+    ----------
+    crop : bool
+        Keep only what lies inside the box ``crop_center`` ± ``crop_size`` / 2 (axis-aligned in
+        LPS mm). A feature switch, like the number of planes; the box and planes are uniforms.
+    crop_center : (x, y, z)
+        Box centre, LPS mm.
+    crop_size : (sx, sy, sz) > 0
+        Box side lengths, mm.
+    planes : list of (x, y, z, nx, ny, nz)
+        Up to :data:`MAX_CLIP_PLANES` planes, each a point and a normal in LPS mm; the side the
+        normal points to is kept.
+
+    Examples
+    --------
+    >>> scene = Scene()
+    >>> scene.clip.crop = True                   # keep x <= 0 (the patient's right half)
+    >>> scene.clip.crop_center, scene.clip.crop_size = (-250.0, 0.0, 0.0), (500.0, 1e3, 1e3)
+    >>> scene.clip.planes = [(0.0, 0.0, 10.0, 0.0, 0.0, -1.0)]   # and z <= 10
+    >>> scene.clip.enabled
+    True
+    """
+
+    _section: ClassVar[str] = "clip"
+
+    crop: bool = dataclasses.field(default=False, metadata=_check(_flag))
+    crop_center: Color = dataclasses.field(default=(0.0, 0.0, 0.0), metadata=_check(_point))
+    crop_size: Color = dataclasses.field(
+        default=(500.0, 500.0, 500.0), metadata=_check(_positive_vector)
+    )
+    planes: tuple = dataclasses.field(default=(), metadata=_check(_planes))
+
+    @property
+    def enabled(self) -> bool:
+        return self.crop or bool(self.planes)
+
+
 _SECTIONS: dict[str, type[_Section]] = {
     "focus": Focus,
     "context": Context,
@@ -790,6 +959,8 @@ _SECTIONS: dict[str, type[_Section]] = {
     "adaptive": Adaptive,
     "lighting": Lighting,
     "style": Style,
+    "region": Region,
+    "clip": Clip,
 }
 
 
@@ -805,9 +976,10 @@ def _light_to_lighting(data: dict[str, Any]) -> dict[str, Any]:
 
 
 def _unchanged(data: dict[str, Any]) -> dict[str, Any]:
-    """Versions 2 -> 3 (the ``style`` section was added) and 3 -> 4 (``lines.antialias`` and
-    ``lines.fade`` were added): a scene without them has their defaults ("No style";
-    anti-aliased lines, no fade), so the dict is unchanged."""
+    """Versions 2 -> 3 (the ``style`` section was added), 3 -> 4 (``lines.antialias`` and
+    ``lines.fade`` were added) and 4 -> 5 (the ``region`` and ``clip`` sections were added): a
+    scene without them has their defaults ("No style"; anti-aliased lines, no fade; no focus
+    region, nothing cut away), so the dict is unchanged."""
     return data
 
 
@@ -816,12 +988,13 @@ _MIGRATIONS: dict[int, Callable[[dict[str, Any]], dict[str, Any]]] = {
     1: _light_to_lighting,
     2: _unchanged,
     3: _unchanged,
+    4: _unchanged,
 }
 
 
 class Scene:
     """A focus + context scene: ``focus``, ``context``, ``sampling``, ``camera``, ``lines``,
-    ``time_critical``, ``adaptive``, ``lighting``, ``style``.
+    ``time_critical``, ``adaptive``, ``lighting``, ``style``, ``region``, ``clip``.
 
     Sections may be given as section objects or as dicts of their fields.
 
@@ -843,6 +1016,8 @@ class Scene:
     adaptive: Adaptive
     lighting: Lighting
     style: Style
+    region: Region
+    clip: Clip
 
     def __init__(
         self,
@@ -855,6 +1030,8 @@ class Scene:
         adaptive: Adaptive | dict | None = None,
         lighting: Lighting | dict | None = None,
         style: Style | dict | None = None,
+        region: Region | dict | None = None,
+        clip: Clip | dict | None = None,
     ) -> None:
         object.__setattr__(self, "_observers", [])
         object.__setattr__(self, "_muted", False)
@@ -868,6 +1045,8 @@ class Scene:
             "adaptive": adaptive,
             "lighting": lighting,
             "style": style,
+            "region": region,
+            "clip": clip,
         }
         for name, value in given.items():
             setattr(self, name, _SECTIONS[name]() if value is None else value)

@@ -44,7 +44,7 @@ bool fc_crossingAtEnd()
   }
   vec3 end = fc_belowPos + min(toEnd, 1.0) * g_dirStep;
   float v = fc_value(end);
-  if (v < fc_isoN)
+  if (v < fc_isoN || !fc_focusHere(end, fc_belowValue <= fc_isoN))
   {
     return false;
   }

@@ -17,16 +17,19 @@
     fc_seeking = false;
     if (fc_belowValue == fc_isoN)
     {
-      fc_belowValue = fc_value(fc_belowPos);  // the bracket starts at the box entry
+      // the bracket starts at the box entry or where the ray enters what the clip planes keep
+      fc_belowPos = fc_clipStart(fc_belowPos, fc_abovePos);
+      fc_belowValue = fc_value(fc_belowPos);
     }
     // Where the volume's box cuts the object (the ray enters at or above the isovalue) the hit
-    // is the entry point and its normal that of the box face: the field's gradient there is
-    // tangent to the cut.
+    // is the entry point and its normal that of the box face (or of the clip plane that cuts
+    // it): the field's gradient there is tangent to the cut.
     bool fc_cap = fc_belowValue >= fc_isoN;
     vec3 fc_p = fc_cap ? fc_belowPos : fc_refine(fc_belowPos, fc_abovePos);
     vec3 fc_diffuseRGB;
-    vec3 fc_rgb = fc_shadeHit(fc_p, fc_cap ? fc_entryGradient(fc_p) : fc_eyeGradient(fc_p),
-                              fc_diffuseRGB);
+    vec3 fc_capG = fc_clipCapGradient();
+    vec3 fc_rgb = fc_shadeHit(fc_p, fc_cap ? (fc_capG != vec3(0.0) ? fc_toEye(fc_capG) : fc_entryGradient(fc_p))
+                                           : fc_eyeGradient(fc_p), fc_diffuseRGB);
     fc_styleHit(fc_p, fc_rgb, fc_diffuseRGB);
     // The depth written lies behind the hit by fc_depthBias mm plus, like a slope-scaled polygon
     // offset, the depth the surface spans over fc_depthSlope pixels (large where the surface is
@@ -48,8 +51,10 @@
       }
       break;
     }
-    g_fragColor += (1.0 - g_fragColor.a) * fc_focusOpacity * vec4(fc_rgb, 1.0);
-    if (fc_focusOpacity >= 1.0 || g_fragColor.a > g_opacityThreshold)
+    // the focus region's weight at the hit fades the focus across the region's border
+    float fc_opacity = fc_focusOpacity * fc_hitWeight(fc_p);
+    g_fragColor += (1.0 - g_fragColor.a) * fc_opacity * vec4(fc_rgb, 1.0);
+    if (fc_opacity >= 1.0 || g_fragColor.a > g_opacityThreshold)
     {
       break;
     }

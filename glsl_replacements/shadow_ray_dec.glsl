@@ -38,6 +38,7 @@ float fc_shadow(vec3 p, vec3 L, float lightMM)
       }
     }
   }
+  endMM = min(endMM, fc_clipExit(p, d));  // cut-away geometry casts no shadow
   float coarse = fc_shadowStep;
   float fine = 0.125 * coarse;
   // the hit lies on the isovalue, so with adaptive sampling the first step is a fine one

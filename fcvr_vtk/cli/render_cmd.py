@@ -18,6 +18,7 @@ from ..export import OUTPUT_SUFFIXES, check_turntable_output
 from .lighting_args import add_lighting_arguments, apply_lighting
 from .output import check_output, write_output
 from .progress import terminal_progress
+from .region_args import add_region_arguments, apply_region
 from .report import add_report_arguments, input_record
 from .source import add_source_arguments, load_source, source_path
 from .values import scene_value
@@ -90,6 +91,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
         help="adaptive: write importance.png, rate.png and classification.png into DIR",
     )
     add_lighting_arguments(p)
+    add_region_arguments(p)
     p.add_argument(
         "--style", metavar="NAME", help="an NPR style (see --list-styles), applied over the scene"
     )
@@ -149,6 +151,7 @@ def _scene(args: argparse.Namespace, volume, scene: Scene | None) -> Scene:
     if args.dilation is not None:
         scene.adaptive.dilation = args.dilation
     apply_lighting(args, scene)
+    apply_region(args, scene, volume)
     if args.lines:
         kinds = {k.strip() for k in args.lines.split(",") if k.strip()}
         unknown = kinds - {"contours", "suggestive"}
@@ -224,7 +227,7 @@ def run(args: argparse.Namespace) -> int:
         return _turntable(args, volume, scene, (width, height))
     adaptive = None
     with OffscreenRenderer(volume, scene, (width, height)) as renderer:
-        renderer.set_lines(scene_lines(volume, scene))
+        renderer.set_lines(scene_lines(volume, scene, width / height))
         if scene.adaptive.enabled:
             from ..render.adaptive_check import adaptive_frame
 

@@ -43,6 +43,7 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 
 from ..errors import FcvrError, ParameterError
+from ..scene import Clip, Region
 from ..volume import Volume
 from ..volume_input import VolumeLike, as_volume
 from . import chain, crossings, tiles
@@ -423,6 +424,9 @@ def extract_lines(
     threads: int | None = None,
     *,
     spacing: Sequence[float] | None = None,
+    clip: Clip | None = None,
+    region: Region | None = None,
+    aspect: float = 1.0,
     **thresholds: float,
 ):
     """Contours and suggestive contours of ``volume``'s isosurface at ``iso`` seen by ``camera``.
@@ -446,6 +450,11 @@ def extract_lines(
         Worker threads (default every CPU).
     spacing : sequence of 3 floats, optional
         Voxel size in mm when ``volume`` is a numpy array.
+    clip, region : scene.clip (Clip), scene.region (Region), optional
+        Cut the lines as they cut the volume (:func:`fcvr_vtk.region.cut_lines`): no line where
+        the clip cuts away or outside the focus region.
+    aspect : float
+        The viewport's width / height, which places a lens region.
     **thresholds : float
         ``min_angle_deg`` (default :data:`MIN_ANGLE_DEG`), ``min_strength`` (default
         :data:`MIN_STRENGTH`) and ``min_length`` (mm; default :data:`MIN_LENGTH_VOXELS` voxels).
@@ -470,4 +479,9 @@ def extract_lines(
     if unknown:
         raise FcvrError(f"unknown threshold {', '.join(sorted(unknown))}")
     extractor = LineExtractor(volume, iso, threads, spacing=spacing)
-    return extractor.extract(camera, kinds, mode, **thresholds)
+    lines = extractor.extract(camera, kinds, mode, **thresholds)
+    if clip is None and region is None:
+        return lines
+    from ..region import cut_scene_lines
+
+    return cut_scene_lines(lines, extractor.volume, camera, clip, region, aspect, strict=True)

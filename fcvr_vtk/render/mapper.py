@@ -8,6 +8,8 @@ It observes the scene and applies each change the cheapest way:
   context opacity scale and desaturation: uniforms only (the scale's and the desaturation's
   code is compiled in when they leave 1 and 0, and out when they return: one rebuild each);
 - the light, shadow and ambient-occlusion parameters: uniforms only;
+- the focus region's and the clipping's shapes, falloff and see-through opacity: uniforms; the
+  region's kind, clipping on/off and see-through on/off: new replacements;
 - focus on/off, shading model, gradient estimator, refinement method, shadows and ambient
   occlusion on/off, ridge/valley lines and volumetric contours on/off: new replacements (a
   shader rebuild);
@@ -28,10 +30,13 @@ import logging
 import math
 from collections.abc import Callable
 
+from ..errors import FcvrError
+from ..region import RegionMask, load_mask
 from ..scene import Scene
 from ..volume import Volume
 from . import shader_assembly as sa
 from .transfer import apply_context
+from .region_uniforms import set_region_uniforms
 from .upload import upload_image
 
 __all__ = ["FocusContextVolume", "SceneHolder"]
@@ -84,6 +89,11 @@ class FocusContextVolume:
                 "a ray caster needs at least two samples across, so nothing is drawn"
             )
         self._scene_warnings: list[str] = []
+        self._region_warnings: list[str] = []
+        #: the mask of a mask region (None for other regions or when it cannot be used)
+        self.region_mask: RegionMask | None = None
+        self._mask_unit = 0
+        self._mask_box = ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0))
         self.on_change: list[Callable[[str], None]] = []
 
         self.mapper = vtkOpenGLGPUVolumeRayCastMapper()
@@ -163,6 +173,7 @@ class FocusContextVolume:
         # style pass's focus-diffuse layer (edges also where the context hides the focus)
         edges = scene.style.edges != "none"
         lines = self._overlay_lines or scene.lines.contours or scene.lines.suggestive or edges
+        region = self._region_kind()
         features = sa.ShaderFeatures(
             context=not self.fallback,
             opacity_scale=scene.context.opacity_scale != 1.0,
@@ -179,6 +190,9 @@ class FocusContextVolume:
             ridges=scene.style.ridges,
             curvature_layer=self.curvature_layer,
             volumetric_contours=scene.style.volumetric_contours and not self.fallback,
+            region=region if not self.fallback else "none",
+            see_through=region != "none" and scene.region.context_opacity < 1.0,
+            clip=scene.clip.enabled and not self.fallback,
         )
         if features != self._features:
             sa.install(self.actor.GetShaderProperty(), sa.replacements(features))
@@ -197,6 +211,32 @@ class FocusContextVolume:
         if bool(self.mapper.GetUseJittering()) != scene.sampling.jitter:
             self.mapper.SetUseJittering(int(scene.sampling.jitter))
         self._depth_bias_mm = scene.lines.depth_tolerance * self._min_spacing
+        self._set_uniforms()
+
+    def _region_kind(self) -> str:
+        """The region's kind to compile in; loads a mask region's mask ("none", with a
+        warning, when it cannot be used)."""
+        region = self.scene.region
+        self._region_warnings = []
+        self.region_mask = None
+        if region.kind != "mask":
+            return region.kind
+        try:
+            self.region_mask = load_mask(region, self.volume)
+        except FcvrError as exc:
+            self._region_warnings.append(f"{exc}: the focus region is off")
+            return "none"
+        return "mask"
+
+    def set_mask_unit(self, unit: int) -> None:
+        """The texture unit of the mask region's distance field (see ``region_mask.py``)."""
+        if unit != self._mask_unit:
+            self._mask_unit = int(unit)
+            self._set_uniforms()
+
+    def set_mask_box(self, lo, hi) -> None:
+        """The texture-coordinate box of the mask's inside voxels (adaptive importance)."""
+        self._mask_box = (tuple(lo), tuple(hi))
         self._set_uniforms()
 
     def _set_uniforms(self) -> None:
@@ -251,6 +291,10 @@ class FocusContextVolume:
             if name not in values:
                 custom.RemoveUniform(name)
         sa.set_uniforms(custom, values)
+        set_region_uniforms(
+            custom, self._features, self.scene.region, self.scene.clip, self._mask_unit,
+            self._mask_box,
+        )
 
     # -- per-ray step (time-critical and adaptive sampling) -----------------------------------
     @property
@@ -332,7 +376,7 @@ class FocusContextVolume:
     @property
     def warnings(self) -> list[str]:
         """Messages for the user about the current rendering (empty when all is well)."""
-        return self._fixed_warnings + self._scene_warnings
+        return self._fixed_warnings + self._scene_warnings + self._region_warnings
 
     @property
     def shader_builds(self) -> int:

@@ -34,6 +34,7 @@ from ..sampling import classify_rays
 from .adaptive import AdaptiveSampling
 from .layers import RenderResult, read_rgba, read_window_depth, split_light_fraction, unproject
 from .line_overlay import LineOverlay
+from .region_mask import MaskTexture
 from .mapper import FocusContextVolume, SceneHolder
 from .time_critical import TimeCriticalKeeper
 from .scene_lines import scene_lines
@@ -109,6 +110,7 @@ class OffscreenRenderer(SceneHolder):
         self.view_override: ViewGeometry | None = None
         self.view = apply_camera(self.renderer, volume, self.scene.camera)
         self.adaptive = AdaptiveSampling(self.focus_context, self.window, self.renderer)
+        self.mask_texture = MaskTexture(self.focus_context, self.window, self.renderer)
         self.keeper: TimeCriticalKeeper | None = None
 
     @property
@@ -267,6 +269,7 @@ class OffscreenRenderer(SceneHolder):
         if self.keeper is not None:
             self.keeper.close()
         self.adaptive.close()
+        self.mask_texture.close()
         self.focus_context.close()
         self.window.Finalize()
 
@@ -326,5 +329,6 @@ def render_image(
     """
     volume = as_volume(volume, spacing)
     with OffscreenRenderer(volume, scene, size) as renderer:
-        renderer.set_lines(lines if lines is not None else scene_lines(volume, renderer.scene))
+        aspect = renderer.size[0] / renderer.size[1]
+        renderer.set_lines(lines if lines is not None else scene_lines(volume, renderer.scene, aspect))
         return renderer.render(layers=layers)

@@ -29,6 +29,7 @@ from ..scene import Scene
 from ..volume import Volume
 from ..volume_input import VolumeLike, as_volume
 from .adaptive import AdaptiveSampling
+from .region_mask import MaskTexture
 from .lights import still_headlights
 from .line_overlay import LineOverlay
 from .mapper import FocusContextVolume, SceneHolder
@@ -124,6 +125,8 @@ class FocusContextHandle(SceneHolder):
         self._apply_camera()
         #: the importance map of ``scene.adaptive`` (inactive while adaptive sampling is off)
         self.adaptive = AdaptiveSampling(self.focus_context, plotter.render_window, renderer)
+        #: a mask region's distance field (bound only while the region is a mask)
+        self.mask_texture = MaskTexture(self.focus_context, plotter.render_window, renderer)
         self._removed = False
         plotter.add_on_render_callback(self._after_render)
         _HANDLES[plotter] = weakref.ref(self)
@@ -169,8 +172,9 @@ class FocusContextHandle(SceneHolder):
 
     def _follow_lines(self, *_args) -> None:
         # the main renderer's StartEvent: the line layer draws later in this same frame
+        w, h = self.plotter.render_window.GetSize()
         if self.follow_lines and self._camera_lines.update(
-            self.scene, self.plotter.renderer.GetActiveCamera()
+            self.scene, self.plotter.renderer.GetActiveCamera(), w / max(h, 1)
         ):
             self.overlay.set_lines(self._camera_lines.lines)
 
@@ -211,6 +215,7 @@ class FocusContextHandle(SceneHolder):
         self.plotter.renderer.RemoveObserver(self._lines_tag)
         self.plotter.renderer.RemoveVolume(self.focus_context.actor)
         self.adaptive.close()
+        self.mask_texture.close()
         self.overlay.detach()
         self.style_pass.detach()
         self.focus_context.close()

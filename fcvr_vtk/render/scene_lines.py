@@ -8,6 +8,7 @@ stage for the isovalue.
 
 from __future__ import annotations
 
+from ..region import cut_scene_lines
 from ..scene import Scene
 from ..volume import Volume
 
@@ -25,15 +26,16 @@ def line_kinds(scene: Scene) -> list[str]:
     ]
 
 
-def scene_lines(volume: Volume, scene: Scene):
+def scene_lines(volume: Volume, scene: Scene, aspect: float = 1.0):
     """Contours / suggestive contours of the focus isovalue as ``scene.lines`` switches them on,
-    for ``scene.camera`` (every line: mode "full"), or None when it asks for none."""
+    for ``scene.camera`` (every line: mode "full"), cut by the scene's clip and focus region
+    (``aspect``, the viewport's width / height, places a lens), or None when it asks for none."""
     kinds = line_kinds(scene)
     if not kinds:
         return None
     from ..lines import extract_lines
 
-    return extract_lines(
+    lines = extract_lines(
         volume,
         scene.focus.iso,
         scene.camera,
@@ -42,6 +44,8 @@ def scene_lines(volume: Volume, scene: Scene):
         min_angle_deg=scene.lines.min_angle_deg,
         min_strength=scene.lines.min_strength,
     )
+    # a mask that cannot be used cuts nothing: the renderer says why and draws no region
+    return cut_scene_lines(lines, volume, scene.camera, scene.clip, scene.region, aspect)
 
 
 class CameraLines:
@@ -58,8 +62,9 @@ class CameraLines:
         self._key: tuple | None = None
         self.lines = None
 
-    def update(self, scene: Scene, camera) -> bool:
-        """Bring :attr:`lines` up to date for ``scene`` seen by ``camera``; True if they changed."""
+    def update(self, scene: Scene, camera, aspect: float = 1.0) -> bool:
+        """Bring :attr:`lines` up to date for ``scene`` seen by ``camera`` (in a viewport of
+        width / height ``aspect``, which places a lens region); True if they changed."""
         kinds = line_kinds(scene)
         if not kinds:
             changed = self.lines is not None
@@ -69,6 +74,7 @@ class CameraLines:
         key = (
             scene.focus.iso, tuple(kinds), lines.mode, lines.min_angle_deg, lines.min_strength,
             camera.GetPosition(), camera.GetFocalPoint(), bool(camera.GetParallelProjection()),
+            repr(scene.clip.to_dict()), repr(scene.region.to_dict()),
         )  # fmt: skip
         if key == self._key:
             return False
@@ -82,6 +88,10 @@ class CameraLines:
             mode="interactive" if lines.mode == "interactive" else "full",
             min_angle_deg=lines.min_angle_deg,
             min_strength=lines.min_strength,
+        )
+        # cut by the clip and the focus region as the volume is
+        self.lines = cut_scene_lines(
+            self.lines, self._extractor.volume, camera, scene.clip, scene.region, aspect
         )
         self._key = key
         return True

@@ -61,6 +61,10 @@ class ShaderFeatures:
     ``curvature_layer`` adds the curvature read-back layer; ``volumetric_contours`` replaces each
     context sample's opacity by Csébfalvi's contour opacity (a gradient per sample: several
     times a plain frame).
+    ``region`` is the focus region's kind (``region_<kind>_dec.glsl``; "none": every crossing
+    is focus), ``see_through`` lowers the context's opacity inside it (a region test per
+    context sample); ``clip`` adds the cropping box and clip planes (a test per sample, also on
+    the shadow rays). Off, their hooks in the focus code are constant and fold away.
     """
 
     context: bool = True
@@ -78,6 +82,9 @@ class ShaderFeatures:
     ridges: bool = False
     curvature_layer: bool = False
     volumetric_contours: bool = False
+    region: str = "none"
+    see_through: bool = False
+    clip: bool = False
 
 
 @dataclasses.dataclass(frozen=True)
@@ -132,10 +139,20 @@ def replacements(features: ShaderFeatures) -> list[Replacement]:
         opacity = dataclasses.replace(opacity, code=read_snippet("context_opacity_step.glsl").strip())
     elif not features.opacity_scale:
         opacity = dataclasses.replace(opacity, code=opacity.tag)  # VTK's own
-    if features.focus or features.volumetric_contours:
-        declarations += ["focus_dec.glsl", f"gradient_{features.gradient}_dec.glsl"]
     # snippets sharing a tag go into one replacement (VTK keeps one per tag), in this order
     init, impl, exit_ = [], [], []
+    focus_dec = features.focus or features.volumetric_contours
+    region_dec = _region_declarations(features, focus_dec)
+    declarations += region_dec
+    if "world_dec.glsl" in region_dec:
+        init.append("world_init.glsl")
+    if features.clip:
+        init.append("clip_init.glsl")
+    if features.see_through and features.region != "none":
+        code = opacity.code + "\n" + read_snippet("region_see_through.glsl").strip()
+        opacity = dataclasses.replace(opacity, code=code)
+    if focus_dec:
+        declarations += ["focus_dec.glsl", f"gradient_{features.gradient}_dec.glsl"]
     if features.volumetric_contours:
         # the sample's opacity (scaled, step-corrected as without contours) is the contour's
         declarations.append("volumetric_contours_dec.glsl")
@@ -151,11 +168,15 @@ def replacements(features: ShaderFeatures) -> list[Replacement]:
     if features.adaptive:
         declarations.append("adaptive_dec.glsl")
         init.append("adaptive_init.glsl")
+        if features.region != "none":
+            init.append("region_adaptive_init.glsl")
         impl.append("adaptive_correct_impl.glsl")
         reps.append(_post("adaptive_sampler"))
     if features.ao:
         declarations.append("context_ao_dec.glsl")
         reps.append(_post("context_ao"))
+    if features.clip:  # after the adaptive correction, which may move the sample
+        impl.append("clip_impl.glsl")
     if features.focus:
         if features.ridges or features.curvature_layer:
             declarations.append("curvature_dec.glsl")
@@ -168,6 +189,8 @@ def replacements(features: ShaderFeatures) -> list[Replacement]:
             "focus_hit_dec.glsl",
             f"style_hit_{hit}_dec.glsl",
         ]
+        if features.region != "none":
+            init.append("region_init.glsl")
         init.append("focus_init.glsl")
         impl.append("focus_impl.glsl")
         if features.adaptive:
@@ -186,6 +209,8 @@ def replacements(features: ShaderFeatures) -> list[Replacement]:
         ]
     if features.adaptive:
         exit_.append("adaptive_view_exit.glsl")
+    if features.region == "mask":
+        reps.append(_post("region_mask_sampler"))
     for tag, names, position in (
         ("Shading::Init", init, "after"),
         ("Shading::Impl", impl, "before"),
@@ -196,6 +221,26 @@ def replacements(features: ShaderFeatures) -> list[Replacement]:
     code = "\n".join(read_snippet(name) for name in declarations)
     # helpers may call computeOpacity/computeColor: after VTK's computeRayDirection()
     return [Replacement("ComputeRayDirection::Dec", code, "after"), *reps]
+
+
+def _region_declarations(features: ShaderFeatures, focus: bool) -> list[str]:
+    """The clip and focus-region snippets, declared before the focus code that calls them; the
+    focus code needs their no-op variants when they are off."""
+    names = []
+    region = features.region != "none"
+    if features.clip or region:
+        names.append("world_dec.glsl")
+    if features.clip:
+        names.append("clip_dec.glsl")
+    elif focus:
+        names.append("clip_none_dec.glsl")
+    if region:
+        names += [f"region_{features.region}_dec.glsl", "region_dec.glsl"]
+        if features.see_through:
+            names.append("region_see_through_dec.glsl")
+    elif focus:
+        names.append("region_none_dec.glsl")
+    return names
 
 
 def install(shader_property, reps: list[Replacement]) -> None:
