@@ -14,19 +14,23 @@ made again when another one is (:meth:`MainWindow.show_volume`), after which
 from __future__ import annotations
 
 import threading
+from pathlib import Path
 
 from PySide6 import QtCore, QtGui, QtWidgets
-from pyvistaqt import QtInteractor
 
 import fcvr_vtk
+from fcvr_vtk.initial_scene import choose_preset, initial_scene
 from fcvr_vtk.npr.warmup import warm_up as npr_warm_up
 from fcvr_vtk.scene import Scene
 
 from .banner import Banner
 from .dock_panels import PANELS, Area
 from .export_dialogs import install_exports
+from .focus_panel import keep_view_settings
 from .interaction_speed import InteractionSpeed
 from .line_follow import LineFollower
+from .opening import Opener
+from .view import SceneView
 
 __all__ = ["MainWindow", "safe_title", "settings"]
 
@@ -64,11 +68,20 @@ class MainWindow(QtWidgets.QMainWindow):
     volume_changed = QtCore.Signal()
 
     def __init__(
-        self, volume: fcvr_vtk.Volume, scene: Scene, parent=None, *, preset: str = ""
+        self,
+        volume: fcvr_vtk.Volume,
+        scene: Scene,
+        parent=None,
+        *,
+        preset: str = "",
+        source: Path | None = None,
     ) -> None:
         super().__init__(parent)
         self.scene = scene
         self.preset_name = preset
+        #: the file or folder the scan came from (None: made in memory)
+        self.source = source
+        self.setAcceptDrops(True)
         self.resize(1280, 800)
         self.setDockOptions(
             QtWidgets.QMainWindow.DockOption.AnimatedDocks
@@ -76,7 +89,7 @@ class MainWindow(QtWidgets.QMainWindow):
             | QtWidgets.QMainWindow.DockOption.AllowNestedDocks
         )
 
-        self.view = QtInteractor(self)
+        self.view = SceneView(self)
         self.view.set_background("black")
         self.banner = Banner()
         central = QtWidgets.QWidget()
@@ -94,6 +107,7 @@ class MainWindow(QtWidgets.QMainWindow):
         self._attach(volume)
         self._unobserve = scene.observe(self._scene_changed)
 
+        self.opener = Opener(self, self._show_loaded, settings)
         self._menus: dict[str, QtWidgets.QMenu] = {}
         self._build_menus()
         install_exports(self)
@@ -118,19 +132,56 @@ class MainWindow(QtWidgets.QMainWindow):
         self.speed = InteractionSpeed(self.view, self.handle, parent=self)
         self.lines.attach(self.handle)
         self._show_renderer_warnings()
+        self.banner.set_messages("loader", volume.metadata.get("warnings", []))
 
     def _detach(self) -> None:
         self.speed.close()
         self.lines.close()
         self.handle.remove()
 
-    def show_volume(self, volume: fcvr_vtk.Volume, scene: Scene, preset: str = "") -> None:
+    def show_volume(
+        self, volume: fcvr_vtk.Volume, scene: Scene, preset: str = "", source: Path | None = None
+    ) -> None:
         """Show ``volume`` with the settings of ``scene`` (copied into the window's scene)."""
         self._detach()
         self.preset_name = preset
+        self.source = source
         self.scene.update_from(scene)
         self._attach(volume)
+        self.banner.set_messages("error", [])
         self.volume_changed.emit()
+
+    def _show_loaded(self, volume: fcvr_vtk.Volume, path: Path) -> None:
+        """A scan opened by the user: its preset, fitted, with the user's view settings kept."""
+        preset = choose_preset(volume)
+        scene = keep_view_settings(initial_scene(volume, preset), self.scene)
+        self.show_volume(volume, scene, preset, source=path)
+
+    def open_path(self, path: str | Path, series: str | None = None) -> None:
+        """Open a file or folder as File → Open does (on a worker; errors in the banner)."""
+        self.opener.open_path(Path(path), series)
+
+    def show_error(self, message: str) -> None:
+        """Tell the user what went wrong (the banner, until dismissed or the next scan)."""
+        self.banner.set_messages("error", [message], level="error")
+        self.banner.show()
+
+    # -- drag and drop -------------------------------------------------------------------
+    @staticmethod
+    def _dropped_path(event) -> Path | None:
+        urls = event.mimeData().urls() if event.mimeData().hasUrls() else []
+        local = [u.toLocalFile() for u in urls if u.isLocalFile()]
+        return Path(local[0]) if local else None
+
+    def dragEnterEvent(self, event) -> None:  # noqa: N802 (Qt name)
+        if self._dropped_path(event) is not None:
+            event.acceptProposedAction()
+
+    def dropEvent(self, event) -> None:  # noqa: N802 (Qt name)
+        path = self._dropped_path(event)
+        if path is not None:
+            event.acceptProposedAction()
+            self.open_path(path)
 
     # -- panels and menus ----------------------------------------------------------------
     def add_panel(
@@ -188,6 +239,10 @@ class MainWindow(QtWidgets.QMainWindow):
             self._menus[name] = bar.addMenu(f"&{name}")
         keys = QtGui.QKeySequence.StandardKey
         file_menu = self._menus["File"]
+        self._action("File", "&Open file…", self.opener.ask_file, keys.Open)
+        self._action("File", "Open &folder…", self.opener.ask_folder, "Ctrl+Shift+O")
+        recent = file_menu.addMenu("Open &recent")
+        recent.aboutToShow.connect(lambda: self.opener.fill_recent_menu(recent))
         file_menu.addSeparator()
         self._export_end = file_menu.addSeparator()
         self._action("File", "&Quit", self.close, keys.Quit)
@@ -235,6 +290,7 @@ class MainWindow(QtWidgets.QMainWindow):
         for widget in self._panels:
             if hasattr(widget, "close_panel"):
                 widget.close_panel()
+        self.opener.cancel()
         self._detach()
         self.view.close()
         super().closeEvent(event)

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import os
 
-import numpy as np
 import pytest
+
+from app_fixtures import ball_volume, shown_window
 
 pytestmark = pytest.mark.gui
 
@@ -13,25 +14,9 @@ if not os.environ.get("DISPLAY"):
     pytest.skip("needs an X display (make test runs under Xvfb)", allow_module_level=True)
 
 
-def small_volume():
-    from fcvr_vtk import Volume
-
-    g = np.mgrid[:32, :32, :32].astype(np.float32) - 15.5
-    return Volume((1000 - 60 * np.sqrt((g**2).sum(0))).astype(np.float32), modality="CT")
-
-
 @pytest.fixture
 def window(qtbot):
-    from fcvr_app.window import MainWindow
-    from fcvr_vtk.initial_scene import initial_scene
-
-    volume = small_volume()
-    w = MainWindow(volume, initial_scene(volume))
-    w.resize(800, 600)
-    qtbot.addWidget(w)
-    w.show()
-    qtbot.waitExposed(w)
-    return w
+    return shown_window(qtbot)
 
 
 def _menu_texts(menu) -> list[str]:
@@ -86,7 +71,7 @@ def test_the_layout_is_kept_for_the_next_window(qtbot):
     from fcvr_app.window import MainWindow
     from fcvr_vtk.initial_scene import initial_scene
 
-    volume = small_volume()
+    volume = ball_volume()
     first = MainWindow(volume, initial_scene(volume))
     qtbot.addWidget(first)
     first.show()

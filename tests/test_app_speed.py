@@ -6,6 +6,8 @@ import os
 
 import pytest
 
+from app_fixtures import ball_volume, shown_window
+
 pytestmark = pytest.mark.gui
 
 if not os.environ.get("DISPLAY"):
@@ -13,21 +15,7 @@ if not os.environ.get("DISPLAY"):
 
 
 def _window(qtbot):
-    import numpy as np
-
-    from fcvr_app.window import MainWindow
-    from fcvr_vtk import Volume
-    from fcvr_vtk.initial_scene import initial_scene
-
-    g = np.mgrid[:40, :40, :40].astype(np.float32) - 19.5
-    values = (1000 - 60 * np.sqrt((g**2).sum(0))).astype(np.float32)
-    volume = Volume(values, spacing=(1.0, 1.0, 2.0), modality="CT")
-    w = MainWindow(volume, initial_scene(volume))
-    w.resize(400, 300)
-    qtbot.addWidget(w)
-    w.show()
-    qtbot.waitExposed(w)
-    return w
+    return shown_window(qtbot, ball_volume(40, spacing=(1.0, 1.0, 2.0)), size=(400, 300))
 
 
 def test_adaptive_sampling_and_its_rate_view_in_the_window(qtbot):
