@@ -12,7 +12,9 @@ close and bring back from *View → Panels*. A panel is an ordinary ``QWidget`` 
 * when it needs the scan or the renderer it reads ``window.volume`` / ``window.handle`` and
   connects ``window.volume_changed`` (emitted after another scan was opened: a new volume and
   handle, the scene already updated for it);
-* if it has a ``close_panel()`` method, the window calls it when it closes (stop observing).
+* if it has a ``close_panel()`` method, the window calls it when it closes (stop observing);
+* if it can show patient identifiers it has a ``conceal()`` method hiding them, which
+  ``window.conceal_identifiers()`` calls before any picture of the whole window is taken.
 
 Register it in :data:`fcvr_app.dock_panels.PANELS` (a factory ``window -> widget``, a title, a
 dock area) and the window builds it, docks it and lists it under *View → Panels*; or add one at

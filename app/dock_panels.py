@@ -105,6 +105,10 @@ def _region(window):
     panel = RegionPanel(window.scene, window.volume, window.view)
     window.volume_changed.connect(lambda: panel.set_volume(window.volume))
     return panel
+def _metadata(window):
+    from .metadata_panel import MetadataPanel
+
+    return MetadataPanel(window)
 
 
 PANELS: list[PanelSpec] = [
@@ -115,4 +119,5 @@ PANELS: list[PanelSpec] = [
     PanelSpec("Performance", _performance, tab=True),
     PanelSpec("Python console", _console, Area.BottomDockWidgetArea, hidden=True),
     PanelSpec("Region and clipping", _region, tab=True),
+    PanelSpec("Metadata", _metadata, tab=True),
 ]

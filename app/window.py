@@ -23,6 +23,7 @@ from fcvr_vtk.initial_scene import choose_preset, initial_scene
 from fcvr_vtk.npr.warmup import warm_up as npr_warm_up
 from fcvr_vtk.scene import Scene
 
+from . import sessions
 from .banner import Banner
 from .dock_panels import PANELS, Area
 from .export_dialogs import install_exports
@@ -31,12 +32,16 @@ from .interaction_speed import InteractionSpeed
 from .line_follow import LineFollower
 from .opening import Opener
 from .view import SceneView
+from .view_actions import fitted_camera
+from .view_actions import install as install_view_actions
 
 __all__ = ["MainWindow", "safe_title", "settings"]
 
 #: the key of the saved dock layout; bump when the set of default panels changes shape
 LAYOUT_VERSION = 2
 MENUS = ("File", "View", "Help")
+#: the docks' starting width (px): the view keeps most of the window
+DOCK_WIDTH = 360
 
 
 def settings() -> QtCore.QSettings:
@@ -75,7 +80,10 @@ class MainWindow(QtWidgets.QMainWindow):
         *,
         preset: str = "",
         source: Path | None = None,
+        fit_camera: bool = True,
     ) -> None:
+        """``fit_camera``: frame the view on the visible content (else keep ``scene.camera``,
+        e.g. from a session)."""
         super().__init__(parent)
         self.scene = scene
         self.preset_name = preset
@@ -104,7 +112,7 @@ class MainWindow(QtWidgets.QMainWindow):
 
         self.volume: fcvr_vtk.Volume | None = None
         self.handle = None
-        self._attach(volume)
+        self._attach(volume, fit_camera)
         self._unobserve = scene.observe(self._scene_changed)
 
         self.opener = Opener(self, self._show_loaded, settings)
@@ -116,19 +124,22 @@ class MainWindow(QtWidgets.QMainWindow):
         for spec in PANELS:
             dock = self.add_panel(spec.title, spec.factory(self), spec.area, tab=spec.tab)
             dock.setVisible(not spec.hidden)
+        right = [d for d in self.docks.values() if self.dockWidgetArea(d) == Area.RightDockWidgetArea]
+        self.resizeDocks(right, [DOCK_WIDTH] * len(right), QtCore.Qt.Orientation.Horizontal)
         self._default_layout = self.saveState(LAYOUT_VERSION)
         self._restore_layout()
 
     # -- the scan and its renderer -------------------------------------------------------
-    def _attach(self, volume: fcvr_vtk.Volume) -> None:
+    def _attach(self, volume: fcvr_vtk.Volume, fit_camera: bool) -> None:
         self.volume = volume
         self.setWindowTitle(safe_title(volume))
+        if fit_camera:
+            self.fit_view()
         # the line follower observes the scene before the renderer does, so that its lines are
         # in place when the renderer draws the frame for a change (one frame per slider step)
         self.lines = LineFollower(self.view, volume, self.scene, parent=self)
         # lines come from the follower (threaded, interactive while dragging), not the handle
         self.handle = fcvr_vtk.add_focus_context(self.view, volume, self.scene, follow_lines=False)
-        self.view.reset_camera()
         self.speed = InteractionSpeed(self.view, self.handle, parent=self)
         self.lines.attach(self.handle)
         self._show_renderer_warnings()
@@ -140,14 +151,20 @@ class MainWindow(QtWidgets.QMainWindow):
         self.handle.remove()
 
     def show_volume(
-        self, volume: fcvr_vtk.Volume, scene: Scene, preset: str = "", source: Path | None = None
+        self,
+        volume: fcvr_vtk.Volume,
+        scene: Scene,
+        preset: str = "",
+        source: Path | None = None,
+        fit_camera: bool = True,
     ) -> None:
-        """Show ``volume`` with the settings of ``scene`` (copied into the window's scene)."""
+        """Show ``volume`` with the settings of ``scene`` (copied into the window's scene); its
+        camera framed on the visible content when ``fit_camera``."""
         self._detach()
         self.preset_name = preset
         self.source = source
         self.scene.update_from(scene)
-        self._attach(volume)
+        self._attach(volume, fit_camera)
         self.banner.set_messages("error", [])
         self.volume_changed.emit()
 
@@ -165,6 +182,28 @@ class MainWindow(QtWidgets.QMainWindow):
         """Tell the user what went wrong (the banner, until dismissed or the next scan)."""
         self.banner.set_messages("error", [message], level="error")
         self.banner.show()
+
+    # -- the camera ---------------------------------------------------------------------
+    def fit_view(self, azimuth: float | None = None, elevation: float | None = None) -> None:
+        """Look from ``azimuth``/``elevation`` (default: the scene camera's), framed on what is
+        visible, at zoom 1."""
+        camera = self.scene.camera
+        self._fit(
+            camera.azimuth if azimuth is None else azimuth,
+            camera.elevation if elevation is None else elevation,
+            camera.parallel,
+        )
+
+    def set_parallel(self, on: bool) -> None:
+        """Parallel or perspective projection, re-framed for it."""
+        self._fit(self.scene.camera.azimuth, self.scene.camera.elevation, on)
+
+    def _fit(self, azimuth: float, elevation: float, parallel: bool) -> None:
+        # a view taller than wide needs the width fitted too; a wider one fits the height (so
+        # does a view not laid out yet: the docks leave the view wider than high)
+        size = self.view.size()
+        aspect = min(1.0, size.width() / max(size.height(), 1)) if self.view.isVisible() else 1.0
+        self.scene.camera = fitted_camera(self.volume, self.scene, azimuth, elevation, parallel, aspect)
 
     # -- drag and drop -------------------------------------------------------------------
     @staticmethod
@@ -213,6 +252,12 @@ class MainWindow(QtWidgets.QMainWindow):
         self._panel_menu.addAction(dock.toggleViewAction())
         return dock
 
+    def conceal_identifiers(self) -> None:
+        """Hide whatever patient identifiers a panel shows (before a picture of the window)."""
+        for widget in self._panels:
+            if hasattr(widget, "conceal"):
+                widget.conceal()
+
     def panel(self, title: str) -> QtWidgets.QWidget:
         """The widget of the panel ``title``."""
         return self.docks[title].widget().widget()
@@ -244,10 +289,14 @@ class MainWindow(QtWidgets.QMainWindow):
         recent = file_menu.addMenu("Open &recent")
         recent.aboutToShow.connect(lambda: self.opener.fill_recent_menu(recent))
         file_menu.addSeparator()
+        self._action("File", "&Save session…", lambda: sessions.ask_save(self), keys.Save)
+        self._action("File", "Open s&ession…", lambda: sessions.ask_open(self), "Ctrl+Shift+E")
+        file_menu.addSeparator()
         self._export_end = file_menu.addSeparator()
         self._action("File", "&Quit", self.close, keys.Quit)
         self._panel_menu = self._menus["View"].addMenu("&Panels")
         self._action("View", "Reset panel &layout", self.reset_layout)
+        self.parallel_action = install_view_actions(self)
         self._action("Help", "&About fcvr-vtk", self.show_about)
 
     # -- layout --------------------------------------------------------------------------
@@ -278,8 +327,11 @@ class MainWindow(QtWidgets.QMainWindow):
         QtWidgets.QMessageBox.about(self, "About fcvr-vtk", about_text(self.view.ren_win))
 
     # -- scene -> frame ------------------------------------------------------------------
-    def _scene_changed(self, _path: str) -> None:
+    def _scene_changed(self, path: str) -> None:
         self._show_renderer_warnings()
+        if path in ("", "camera", "camera.parallel"):
+            with QtCore.QSignalBlocker(self.parallel_action):
+                self.parallel_action.setChecked(self.scene.camera.parallel)
 
     def _show_renderer_warnings(self) -> None:
         self.banner.set_messages("renderer", self.handle.renderer_warnings)

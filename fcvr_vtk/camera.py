@@ -38,6 +38,10 @@ class Camera:
         Magnification (> 0); 1 fits the whole volume in the view.
     parallel : bool
         Parallel (orthographic) projection instead of perspective.
+    frame : () or (x, y, z, radius)
+        The sphere (centre in world mm, radius in mm) the view frames at zoom 1; empty frames
+        the volume's box (:func:`volume_view`). The desktop window sets it to the visible
+        content (:func:`fcvr_vtk.framing.content_frame`).
 
     Examples
     --------
@@ -49,6 +53,7 @@ class Camera:
     elevation: float = 0.0
     zoom: float = 1.0
     parallel: bool = False
+    frame: tuple = ()
 
     def __post_init__(self) -> None:
         for name in ("azimuth", "elevation", "zoom"):
@@ -59,6 +64,19 @@ class Camera:
         if self.zoom <= 0:
             raise ValueError(f"camera.zoom must be positive, got {self.zoom}")
         self.parallel = bool(self.parallel)
+        self.frame = check_frame(self.frame)
+
+
+def check_frame(frame) -> tuple:
+    """``()`` or four finite numbers (x, y, z, radius > 0), as a tuple; ValueError otherwise."""
+    values = tuple(float(v) for v in frame)
+    if values and (
+        len(values) != 4 or not all(math.isfinite(v) for v in values) or values[3] <= 0
+    ):
+        raise ValueError(
+            f"camera.frame must be empty or (x, y, z, radius) with radius > 0, got {list(values)}"
+        )
+    return values
 
 
 @dataclasses.dataclass(frozen=True)
@@ -119,8 +137,12 @@ def view_geometry(camera: Camera, center: np.ndarray, radius: float) -> ViewGeom
 
 
 def volume_view(camera: Camera, volume) -> ViewGeometry:
-    """The view ``camera`` gives of ``volume``: its bounding sphere is the box's centre and half
-    diagonal, as the renderer frames it, so lines extracted for this view match the image."""
+    """The view ``camera`` gives of ``volume``, as the renderer frames it (so lines extracted
+    for this view match the image): the sphere of ``camera.frame``, else the box's centre and
+    half diagonal."""
+    frame = getattr(camera, "frame", ())
+    if frame:
+        return view_geometry(camera, np.asarray(frame[:3]), frame[3])
     corners = np.asarray(volume.corners)
     return view_geometry(camera, volume.center, float(np.linalg.norm(np.ptp(corners, axis=0)) / 2))
 

@@ -34,7 +34,7 @@ versions are migrated step by step (:data:`_MIGRATIONS`): version 1 kept the lig
 ``focus.light_direction``, version 2 moved it to ``lighting.direction``, version 3 added the
 ``style`` section (an older scene has "No style"), version 4 ``lines.antialias`` and
 ``lines.fade``, version 5 the ``region`` (focus region) and ``clip`` (cropping box, clip planes)
-sections.
+sections, version 6 the camera's ``frame`` (an older scene frames the volume's box).
 ``Scene.from_file(path)`` reads a scene file defensively (:mod:`fcvr_vtk.json_file`: a regular
 file of at most :data:`MAX_SCENE_BYTES`, UTF-8, bounded numbers and nesting); a transfer function
 holds at most :data:`MAX_POINTS` points.
@@ -50,7 +50,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, ClassVar
 
-from .camera import Camera
+from .camera import Camera, check_frame
 from .errors import FcvrError, SceneError
 from .json_file import parse_json, read_json_file
 
@@ -83,7 +83,7 @@ __all__ = [
     "LINE_ORDERS",
 ]
 
-SCENE_VERSION = 5
+SCENE_VERSION = 6
 #: most points of one transfer function (colour, opacity, gradient opacity)
 MAX_POINTS = 4096
 #: largest scene file read (a scene with every list at MAX_POINTS fits well within it)
@@ -427,6 +427,17 @@ class Sampling(_Section):
     jitter: bool = dataclasses.field(default=False, metadata=_check(_flag))
 
 
+def _frame(path: str, value: Any) -> tuple:
+    if not isinstance(value, (list, tuple)) or not all(
+        isinstance(v, (int, float)) and not isinstance(v, bool) for v in value
+    ):
+        raise SceneError(f"{path} must be [] or [x, y, z, radius], got {_short(value)}")
+    try:
+        return check_frame(value)
+    except ValueError as exc:
+        raise SceneError(str(exc).replace("camera.frame", path)) from None
+
+
 @dataclasses.dataclass(repr=False)
 class SceneCamera(_Section, Camera):
     """:class:`fcvr_vtk.camera.Camera` with validated, observed fields (see ``Camera``).
@@ -445,6 +456,7 @@ class SceneCamera(_Section, Camera):
         default=1.0, metadata=_check(_number(0.0, 1000.0, lo_open=True))
     )
     parallel: bool = dataclasses.field(default=False, metadata=_check(_flag))
+    frame: tuple = dataclasses.field(default=(), metadata=_check(_frame))
 
     def __post_init__(self) -> None:  # the field checks replace Camera's
         _Section.__post_init__(self)
@@ -977,9 +989,10 @@ def _light_to_lighting(data: dict[str, Any]) -> dict[str, Any]:
 
 def _unchanged(data: dict[str, Any]) -> dict[str, Any]:
     """Versions 2 -> 3 (the ``style`` section was added), 3 -> 4 (``lines.antialias`` and
-    ``lines.fade`` were added) and 4 -> 5 (the ``region`` and ``clip`` sections were added): a
-    scene without them has their defaults ("No style"; anti-aliased lines, no fade; no focus
-    region, nothing cut away), so the dict is unchanged."""
+    ``lines.fade`` were added), 4 -> 5 (the ``region`` and ``clip`` sections were added) and
+    5 -> 6 (``camera.frame`` was added): a scene without them has their defaults ("No style";
+    anti-aliased lines, no fade; no focus region, nothing cut away; the volume's box framed), so
+    the dict is unchanged."""
     return data
 
 
@@ -989,6 +1002,7 @@ _MIGRATIONS: dict[int, Callable[[dict[str, Any]], dict[str, Any]]] = {
     2: _unchanged,
     3: _unchanged,
     4: _unchanged,
+    5: _unchanged,
 }
 
 

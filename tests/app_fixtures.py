@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 
 def ball_volume(n: int = 32, spacing=(1.0, 1.0, 1.0)):
@@ -24,3 +25,9 @@ def shown_window(qtbot, volume=None, size=(800, 600)):
     w.show()
     qtbot.waitExposed(w)
     return w
+
+
+@pytest.fixture
+def window(qtbot):
+    """The ball in a shown 800 × 600 window (import this fixture into a test module)."""
+    return shown_window(qtbot)

@@ -6,17 +6,12 @@ import os
 
 import pytest
 
-from app_fixtures import ball_volume, shown_window
+from app_fixtures import ball_volume, window  # noqa: F401 (a fixture)
 
 pytestmark = pytest.mark.gui
 
 if not os.environ.get("DISPLAY"):
     pytest.skip("needs an X display (make test runs under Xvfb)", allow_module_level=True)
-
-
-@pytest.fixture
-def window(qtbot):
-    return shown_window(qtbot)
 
 
 def _menu_texts(menu) -> list[str]:

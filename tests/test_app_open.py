@@ -9,17 +9,12 @@ import time
 import numpy as np
 import pytest
 
-from app_fixtures import shown_window
+from app_fixtures import window  # noqa: F401 (a fixture)
 
 pytestmark = pytest.mark.gui
 
 if not os.environ.get("DISPLAY"):
     pytest.skip("needs an X display (make test runs under Xvfb)", allow_module_level=True)
-
-
-@pytest.fixture
-def window(qtbot):
-    return shown_window(qtbot)
 
 
 def _small_nifti(path, n=24):
@@ -61,6 +56,7 @@ def test_a_bad_file_shows_the_error_and_the_app_keeps_working(window, qtbot, tmp
     assert lo <= window.scene.focus.iso <= hi, "the new scan did not get a scene fitted to it"
 
 
+@pytest.mark.filterwarnings("ignore::DeprecationWarning")  # QDragEnterEvent takes only a QPoint
 def test_a_dropped_file_is_opened(window, qtbot, tmp_path):
     from PySide6 import QtCore, QtGui
 

@@ -97,7 +97,8 @@ def _kind(kind: str) -> str:
     return "" if kind == "image" else f"[{kind}] "
 
 
-def _text(r: dict[str, Any]) -> str:
+def report_text(r: dict[str, Any]) -> str:
+    """The report as the lines `fcvr info` prints (also the window's metadata panel)."""
     lines = [
         f"path:        {r['path']}",
         f"format:      {r['format']}",
@@ -141,6 +142,6 @@ def run(args: argparse.Namespace) -> int:
         warnings.simplefilter("ignore", LoadWarning)  # they are part of the report below
         volume = load(scan or path, series_argument(args), progress=progress, raw_grid=args.raw_grid)
     report = describe(volume, scan)
-    print(json.dumps(report, indent=2) if args.json else _text(report))
+    print(json.dumps(report, indent=2) if args.json else report_text(report))
     return 0
 

@@ -50,6 +50,7 @@ def eye_of(camera, volume: Volume) -> Eye:
                 camera.elevation,
                 getattr(camera, "zoom", 1.0),
                 getattr(camera, "parallel", False),
+                getattr(camera, "frame", ()),
             )
         view = volume_view(camera, volume)
         position, focal, parallel = view.position, view.focal_point, view.parallel
