@@ -19,6 +19,8 @@ from .window import MainWindow
 
 #: wait after the window is shown before the screenshot: the first frame, the docks laid out
 SCREENSHOT_DELAY_MS = 500
+#: longest wait for the line drawing's isosurface (built on a worker) before the screenshot
+LINES_WAIT_MS = 120_000
 
 
 def catch_uncaught(window: MainWindow) -> None:
@@ -67,8 +69,13 @@ def open_window(
         sessions.restore_view(window, session)
     status = [0]
     if screenshot is not None:
+        waited = [0]
 
         def shoot() -> None:
+            if window.lines.busy and waited[0] < LINES_WAIT_MS:  # the lines belong in the picture
+                waited[0] += SCREENSHOT_DELAY_MS
+                QtCore.QTimer.singleShot(SCREENSHOT_DELAY_MS, shoot)
+                return
             try:
                 save_screenshot(window, screenshot)
                 print(f"fcvr open: saved the window to {screenshot.resolve()}")

@@ -30,6 +30,14 @@ _STAGES = {"scan": "Scanning the folder", "read": "Reading"}
 Loaded = Callable[[Volume, Path], None]
 
 
+def skipped_files(scan: DicomScan) -> str:
+    """The loader warning for the files of a folder that are no readable DICOM image."""
+    first, n = scan.unreadable[0], len(scan.unreadable)
+    name = first.path.relative_to(scan.folder) if first.path.is_relative_to(scan.folder) else first.path.name
+    more = f" and {n - 1} more" if n > 1 else ""
+    return f"{n} file(s) of the folder skipped: {name}: {first.reason}{more}"
+
+
 class Opener(QtCore.QObject):
     """Scans and loads for ``window``; ``loaded(volume, path)`` gets each finished load."""
 
@@ -107,6 +115,8 @@ class Opener(QtCore.QObject):
             return load(source, series, progress=report)
 
         def done(volume: Volume) -> None:
+            if isinstance(source, DicomScan) and source.unreadable:
+                volume.metadata.setdefault("warnings", []).append(skipped_files(source))
             self.remember(path)
             then(volume, path)
 

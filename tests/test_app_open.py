@@ -123,6 +123,7 @@ def test_the_multi_series_folder_shows_the_chooser_and_the_gui_thread_stays_free
     assert max(work) < 0.1, f"the GUI thread worked {max(work) * 1000:.0f} ms at a stretch"
     assert np.quantile(gaps, 0.9) < 0.1, f"ticks held up: {sorted(gaps)[-5:]}"
     assert any("uneven slice spacing" in m for m in window.banner.messages())
+    assert any("6 file(s) of the folder skipped" in m for m in window.banner.messages())
 
 
 def test_cancel_leaves_the_scan_as_it_was(window, qtbot, shared_data):

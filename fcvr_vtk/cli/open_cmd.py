@@ -17,7 +17,7 @@ from pathlib import Path
 from ..errors import FcvrError
 from ..samples import default_sample
 from .output import check_output, write_output
-from .source import add_source_arguments, load_source
+from .source import add_source_arguments, load_source, source_path
 
 FALLBACK_SIZE = (768, 768)
 
@@ -65,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
     if not has_display():
         check_output(out, (".png",), "--png")
     volume = load_source(args, "open")
-    source = Path(args.path) if args.path is not None else None
+    source = source_path(args)  # an embedded sample's file too: its sessions can name it
     if session is not None:
         scene, preset = session.scene, session.preset
     else:
