@@ -41,7 +41,7 @@ __all__ = ["MainWindow", "safe_title", "settings"]
 LAYOUT_VERSION = 2
 MENUS = ("File", "View", "Help")
 #: the docks' starting width (px): the view keeps most of the window
-DOCK_WIDTH = 360
+DOCK_WIDTH = 400
 
 
 def settings() -> QtCore.QSettings:
