@@ -59,10 +59,11 @@ def test_a_saved_session_restores_the_same_picture(opened, qtbot, tmp_path):
     data = json.loads(path.read_text())
     assert data["fcvr_session"] == 1 and data["data"]["path"] == str(window.source.resolve())
 
-    window.panel("Focus").preset.setCurrentText("ct-skin")
+    window.scene.focus.iso = 300.0
     camera.Azimuth(-80)
     window.reset_layout()
-    assert np.abs(_frame(window) - before).mean() > 2
+    changed = _frame(window)  # another picture (the layout reset may resize the view too)
+    assert changed.shape != before.shape or np.abs(changed - before).mean() > 2
 
     sessions.open_session(window, path)
     qtbot.waitUntil(lambda: not window.opener.busy, timeout=20_000)
