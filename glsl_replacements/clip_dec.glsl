@@ -38,6 +38,20 @@ vec3 fc_clipCapGradient()
   return fc_capPlane >= 0 ? fc_clipTex[fc_capPlane].xyz : vec3(0.0);
 }
 
+// Whether the point p (texture coordinates) lies in the kept part: for the context's ambient
+// occlusion, whose neighbours in a cut-away part are empty like every other cut-away sample.
+bool fc_clipKeeps(vec3 p)
+{
+  for (int i = 0; i < fc_clipCount; ++i)
+  {
+    if (dot(fc_clipTex[i].xyz, p) + fc_clipTex[i].w < 0.0)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
 // How far (in the units of d) the ray from the kept point p along d stays in the kept part.
 float fc_clipExit(vec3 p, vec3 d)
 {

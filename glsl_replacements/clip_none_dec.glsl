@@ -13,3 +13,8 @@ float fc_clipExit(vec3 p, vec3 d)
 {
   return 1e30;
 }
+
+bool fc_clipKeeps(vec3 p)
+{
+  return true;
+}

@@ -8,9 +8,14 @@
 // darkened by 1 - fc_aoDarkening x occlusion and its opacity moved by fc_aoOpacity x occlusion
 // towards the most opaque neighbour's. The comparison is of opacities before any correction for
 // a per-ray step (``own`` is the sample's); the move scales the sample's own corrected opacity.
+// A neighbour that the cropping box or a clip plane cuts away is empty (fc_clipKeeps).
 
 float fc_contextOpacityAt(vec3 p)
 {
+  if (!fc_clipKeeps(p))
+  {
+    return 0.0;
+  }
   float v = texture3D(in_volume[0], p).r * in_volume_scale[0].r + in_volume_bias[0].r;
   return min(computeOpacity(vec4(v)) * fc_contextOpacityScale, 1.0);
 }

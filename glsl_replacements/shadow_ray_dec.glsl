@@ -1,7 +1,8 @@
 // Ray-cast shadow of the focus hit (thesis §5.3): one shadow ray from p (texture coordinates)
 // towards the light, in direction L (eye coordinates, unit) over lightMM mm. Returns the share
 // of the light that reaches p: 1 - min(entries, N) / N, where entries counts the times the ray
-// enters the focus surface (goes from below to at-or-above the isovalue) and N is
+// enters the focus surface (goes from below to at-or-above the isovalue) inside the focus region
+// (fc_focusHere: outside it the isosurface is context, which casts no shadow) and N is
 // fc_shadowRange (1: hard shadows; more: thin or few occluders shade less, §5.3.3).
 // - Early termination: the ray stops at the nearer of the light and the exit of the volume's
 //   box (fc_shadowBoxExit 0: at the light only; a directional light always stops at the box).
@@ -50,7 +51,7 @@ float fc_shadow(vec3 p, vec3 L, float lightMM)
   {
     float v = fc_value(p + d * t);
     bool now = v >= fc_isoN;
-    if (now && !inside)
+    if (now && !inside && fc_focusHere(p + d * t, true))
     {
       entries += 1;
       if (entries >= fc_shadowRange)

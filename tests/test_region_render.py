@@ -1,8 +1,8 @@
 """The focus region and clipping in the renderer: a region around the inner of two spheres draws
 only its focus (the outer one stays context), a smooth border fades the focus by the analytic
 weight, cropping half the volume removes exactly that half of the image (context, focus, lines),
-cut-away geometry casts no shadow, and a world-space region selects the same anatomy on
-mirrored and oblique grids."""
+neither cut-away geometry nor the isosurface outside the region casts a shadow, and a world-space
+region selects the same anatomy on mirrored and oblique grids."""
 
 from __future__ import annotations
 
@@ -282,3 +282,22 @@ def test_a_world_region_and_crop_select_the_same_anatomy_on_oblique_grids(name) 
         assert np.all(p[:, 2] <= CENTER[2] + offset[2] + 1e-2)
     a, b = (_hits(r) for r in results)
     assert (a ^ b).sum() <= 0.12 * a.sum()
+
+
+def test_geometry_outside_the_focus_region_casts_no_shadow() -> None:
+    """Outside the region the isosurface is context, and context casts no focus shadow: with a
+    region holding only the slab, the sphere above it leaves the slab fully lit."""
+    scenario = sphere_over_slab()
+    with OffscreenRenderer(scenario.volume, scenario.scene, (128, 128)) as r:
+        shadowed = r.render()
+        region = scenario.scene.region
+        region.kind = "box"
+        region.center = (0.0, 0.0, scenario.slab_top - 499.0)
+        region.size = (1000.0, 1000.0, 1000.0)  # everything up to 1 mm above the slab
+        regioned = r.render()
+    slab = scenario.slab_points(shadowed.focus_points)
+    analytic = slab & scenario.analytic_shadow(shadowed.focus_points)
+    assert analytic.sum() > 150 and np.mean(shadowed.focus_light[analytic] < 0.5) > 0.9
+    slab = scenario.slab_points(regioned.focus_points)
+    assert slab.sum() > 2000
+    assert np.all(regioned.focus_light[slab] > 0.99)

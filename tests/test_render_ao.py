@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from fcvr_vtk import Volume
-from fcvr_vtk.render import OffscreenRenderer
+from fcvr_vtk.render import OffscreenRenderer, render_image
 from fcvr_vtk.scene import Scene
 
 pytestmark = pytest.mark.render
@@ -100,3 +100,22 @@ def test_zero_weights_and_ao_off_leave_the_image_unchanged() -> None:
     assert not np.array_equal(on.rgba, off.rgba)
     # the focus is not occluded: its own layer is the same
     assert np.array_equal(on.focus_diffuse, off.focus_diffuse)
+
+
+def test_what_a_clip_plane_cuts_away_occludes_nothing() -> None:
+    """A plane keeping the ball and cutting the shell away: the ball's ambient occlusion is that
+    of the volume whose shell is empty, not that of the whole volume (the shell beside it)."""
+    scene = shell_scene()
+    scene.lighting.ao = True
+    scene.clip.planes = [(22.0, 0.0, 0.0, 1.0, 0.0, 0.0)]  # keeps x >= 22 mm: the ball
+    volume = shell_volume()
+    cut = red(render_image(volume, scene, SIZE, layers=False).rgba)
+    empty = np.array(volume.array)
+    empty[..., :22] = 0.0  # [k, j, i]: the shell (i < 21) and the gap
+    emptied = red(render_image(Volume(empty), scene, SIZE, layers=False).rgba)
+    scene.clip.planes = []
+    whole = red(render_image(volume, scene, SIZE, layers=False).rgba)
+    ball = emptied > 5
+    assert ball.sum() > 50
+    assert np.mean(emptied[ball] - whole[ball]) > 1.0  # the shell occludes the ball's near side
+    assert np.abs(cut[ball] - emptied[ball]).mean() < 0.25

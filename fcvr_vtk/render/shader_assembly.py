@@ -142,7 +142,7 @@ def replacements(features: ShaderFeatures) -> list[Replacement]:
     # snippets sharing a tag go into one replacement (VTK keeps one per tag), in this order
     init, impl, exit_ = [], [], []
     focus_dec = features.focus or features.volumetric_contours
-    region_dec = _region_declarations(features, focus_dec)
+    region_dec = _region_declarations(features, focus_dec or features.ao)
     declarations += region_dec
     if "world_dec.glsl" in region_dec:
         init.append("world_init.glsl")
@@ -223,22 +223,22 @@ def replacements(features: ShaderFeatures) -> list[Replacement]:
     return [Replacement("ComputeRayDirection::Dec", code, "after"), *reps]
 
 
-def _region_declarations(features: ShaderFeatures, focus: bool) -> list[str]:
-    """The clip and focus-region snippets, declared before the focus code that calls them; the
-    focus code needs their no-op variants when they are off."""
+def _region_declarations(features: ShaderFeatures, hooks: bool) -> list[str]:
+    """The clip and focus-region snippets, declared before the focus and ambient-occlusion code
+    that call them; that code (``hooks``) needs their no-op variants when they are off."""
     names = []
     region = features.region != "none"
     if features.clip or region:
         names.append("world_dec.glsl")
     if features.clip:
         names.append("clip_dec.glsl")
-    elif focus:
+    elif hooks:
         names.append("clip_none_dec.glsl")
     if region:
         names += [f"region_{features.region}_dec.glsl", "region_dec.glsl"]
         if features.see_through:
             names.append("region_see_through_dec.glsl")
-    elif focus:
+    elif hooks:
         names.append("region_none_dec.glsl")
     return names
 
