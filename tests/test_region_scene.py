@@ -47,7 +47,7 @@ def test_region_and_clip_round_trip_through_the_scene_json(tmp_path) -> None:
     back = Scene.from_file(path)
     assert back == scene
     assert back.region.labels == (1, 3) and back.clip.planes[1] == (1.0, 2.0, 3.0, -1.0, 0.5, 0.0)
-    assert json.loads(path.read_text())["version"] == SCENE_VERSION == 5
+    assert json.loads(path.read_text())["version"] == SCENE_VERSION
 
 
 def test_a_version_4_scene_loads_with_no_region_and_no_clip() -> None:
@@ -56,7 +56,7 @@ def test_a_version_4_scene_loads_with_no_region_and_no_clip() -> None:
     old["version"] = 4
     scene = Scene.from_dict(old)
     assert scene.region.kind == "none" and not scene.clip.enabled
-    assert scene.to_dict()["version"] == 5
+    assert scene.to_dict()["version"] == SCENE_VERSION
 
 
 @pytest.mark.parametrize(
@@ -186,3 +186,23 @@ def test_cut_lines_keeps_the_runs_inside_with_their_data() -> None:
     assert only_circle.n_cells == 1 and only_circle.cell_data["kind"][0] == 0
     assert only_circle.n_points == 40  # the closed circle: its start is reused at the end
     assert cut_lines(lines, Clip(), Region()) is lines
+
+
+def test_region_and_clip_round_trip_through_a_session_file(tmp_path) -> None:
+    from fcvr_vtk.session import Session, read_session, write_session
+
+    scene = Scene()
+    scene.region.kind = "box"
+    scene.region.center = (12.5, -40.0, 7.0)
+    scene.region.size = (30.0, 20.0, 10.0)
+    scene.region.falloff = 2.5
+    scene.region.context_opacity = 0.3
+    scene.clip.crop = True
+    scene.clip.crop_center = (1.0, 2.0, 3.0)
+    scene.clip.crop_size = (80.0, 90.0, 100.0)
+    scene.clip.planes = [(0.0, 0.0, 5.0, 0.0, 0.0, 1.0), (1.0, 0.0, 0.0, -1.0, 0.5, 0.0)]
+    path = tmp_path / "plan.fcvr.json"
+    write_session(path, Session(scene=scene))
+    back = read_session(path).scene
+    assert back.region == scene.region
+    assert back.clip == scene.clip
