@@ -215,21 +215,30 @@ def test_what_a_plane_cuts_away_is_as_if_it_were_not_there() -> None:
     assert np.abs(cut[shown] - reference[shown]).mean() < 3.0
 
 
-def test_cropped_geometry_casts_no_shadow() -> None:
+def _keep_below_the_slab_top(scene, section: str, slab_top: float) -> None:
+    """Crop to, or make the focus region, everything up to 1 mm above the slab."""
+    center, size = (0.0, 0.0, slab_top - 499.0), (1000.0, 1000.0, 1000.0)
+    if section == "crop":
+        scene.clip.crop, scene.clip.crop_center, scene.clip.crop_size = True, center, size
+    else:
+        scene.region.kind, scene.region.center, scene.region.size = "box", center, size
+
+
+@pytest.mark.parametrize("section", ["crop", "region"])
+def test_neither_cropped_geometry_nor_context_casts_a_shadow(section) -> None:
+    """The sphere above the slab shades it; cropped away, or outside a region holding only the
+    slab (there the isosurface is context, which casts no focus shadow), it leaves the slab lit."""
     scenario = sphere_over_slab()
     with OffscreenRenderer(scenario.volume, scenario.scene, (128, 128)) as r:
         shadowed = r.render()
-        clip = scenario.scene.clip
-        clip.crop = True
-        clip.crop_center = (0.0, 0.0, scenario.slab_top - 499.0)
-        clip.crop_size = (1000.0, 1000.0, 1000.0)  # everything up to 1 mm above the slab
-        cropped = r.render()
+        _keep_below_the_slab_top(scenario.scene, section, scenario.slab_top)
+        kept = r.render()
     slab = scenario.slab_points(shadowed.focus_points)
     analytic = slab & scenario.analytic_shadow(shadowed.focus_points)
     assert analytic.sum() > 150 and np.mean(shadowed.focus_light[analytic] < 0.5) > 0.9
-    slab = scenario.slab_points(cropped.focus_points)
+    slab = scenario.slab_points(kept.focus_points)
     assert slab.sum() > 2000
-    assert np.all(cropped.focus_light[slab] > 0.99)
+    assert np.all(kept.focus_light[slab] > 0.99)
 
 
 def test_region_and_clip_off_leave_no_code_in_the_shader() -> None:
@@ -283,21 +292,3 @@ def test_a_world_region_and_crop_select_the_same_anatomy_on_oblique_grids(name) 
     a, b = (_hits(r) for r in results)
     assert (a ^ b).sum() <= 0.12 * a.sum()
 
-
-def test_geometry_outside_the_focus_region_casts_no_shadow() -> None:
-    """Outside the region the isosurface is context, and context casts no focus shadow: with a
-    region holding only the slab, the sphere above it leaves the slab fully lit."""
-    scenario = sphere_over_slab()
-    with OffscreenRenderer(scenario.volume, scenario.scene, (128, 128)) as r:
-        shadowed = r.render()
-        region = scenario.scene.region
-        region.kind = "box"
-        region.center = (0.0, 0.0, scenario.slab_top - 499.0)
-        region.size = (1000.0, 1000.0, 1000.0)  # everything up to 1 mm above the slab
-        regioned = r.render()
-    slab = scenario.slab_points(shadowed.focus_points)
-    analytic = slab & scenario.analytic_shadow(shadowed.focus_points)
-    assert analytic.sum() > 150 and np.mean(shadowed.focus_light[analytic] < 0.5) > 0.9
-    slab = scenario.slab_points(regioned.focus_points)
-    assert slab.sum() > 2000
-    assert np.all(regioned.focus_light[slab] > 0.99)
