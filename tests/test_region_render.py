@@ -212,7 +212,10 @@ def test_what_a_plane_cuts_away_is_as_if_it_were_not_there() -> None:
     whole = render_image(volume, scene, SIZE, layers=False).rgba[..., 3].astype(int)
     shown = reference > 0
     assert shown.sum() > 500 and np.mean(whole[shown] - reference[shown]) > 10
-    assert np.abs(cut[shown] - reference[shown]).mean() < 3.0
+    # the emptied voxels blend into the kept ones (the reference a little clearer near the cut,
+    # +1/255 on average); a ray entering the kept part late shows a clearer image than it (-2.6)
+    difference = cut[shown] - reference[shown]
+    assert -0.5 < difference.mean() < 2.0 and np.abs(difference).mean() < 2.0
 
 
 def _keep_below_the_slab_top(scene, section: str, slab_top: float) -> None:
