@@ -143,6 +143,8 @@ class LineFollower(QtCore.QObject):
 
     def _on_viewed(self, extractor: LineExtractor, polydata) -> None:
         self._viewing = None
+        if self._view_closed():
+            return
         if extractor is self._extractor and self.handle is not None and self.kinds():
             # while the mouse drags, the interactor's next frame shows them
             self._show(polydata, render=not self._moving)
@@ -165,9 +167,16 @@ class LineFollower(QtCore.QObject):
 
     def _on_built(self, extractor: LineExtractor) -> None:
         self._building = None
+        if self._view_closed():
+            return
         self._extractor = extractor
         self._pending = None  # asked of the previous surface
         self.refresh(moving=self._moving)
+
+    def _view_closed(self) -> bool:
+        """The view was closed while a worker ran (its result arrives as a queued signal after
+        :meth:`close` has joined the worker): nothing is left to draw on."""
+        return self.view.render_window is None
 
     # -- camera and scene events ------------------------------------------------------------
     def _show(self, polydata, render: bool) -> None:
