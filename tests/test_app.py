@@ -103,6 +103,18 @@ def test_lines_follow_the_camera(window, qtbot):
     assert window.lines.current is None
 
 
+def test_a_line_result_arriving_after_the_view_closed_is_dropped(window, qtbot):
+    """A worker's queued result can outlive close() (seen as a teardown error): it draws nothing."""
+    window.scene.lines.contours = True
+    qtbot.waitUntil(lambda: window.lines.current is not None, timeout=30_000)
+    extractor, drawn = window.lines._extractor, window.lines.current
+    window.view.close()
+    assert window.view.render_window is None
+    window.lines._on_built(extractor)  # as the queued signal delivers it
+    window.lines._on_viewed(extractor, drawn)
+    assert window.lines.current is drawn
+
+
 def test_isovalue_drag_with_lines_on_ends_with_lines_of_the_last_value(window, qtbot):
     window.scene.lines.contours = True
     for iso in (250.0, 300.0, 350.0, 400.0):  # faster than the isosurface can be built
