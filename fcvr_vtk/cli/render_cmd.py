@@ -28,6 +28,31 @@ TIMED_FRAMES = 3
 
 log = logging.getLogger(__name__)
 
+#: flags that set one scene field as given: flag, scene section class, field, metavar, help
+_FieldFlag = tuple[str, type, str, str, str]
+_VIEW_FLAGS: tuple[_FieldFlag, ...] = (
+    ("--azimuth", SceneCamera, "azimuth", "A", "degrees about the superior axis"),
+    ("--elevation", SceneCamera, "elevation", "E", "degrees towards the head"),
+    ("--step", Sampling, "step", "S", "ray step in voxels"),
+)
+_ADAPTIVE_FLAGS: tuple[_FieldFlag, ...] = (
+    ("--ratio", Adaptive, "ratio", "R", "adaptive: high / low rate (>= 2)"),
+    ("--dilation", Adaptive, "dilation", "K", "adaptive: k x k dilation (0, 3, 5...)"),
+)
+
+
+def _add_field_flags(p: argparse.ArgumentParser, flags: tuple[_FieldFlag, ...]) -> None:
+    for flag, section, field, metavar, text in flags:
+        p.add_argument(flag, type=scene_value(section, field), metavar=metavar, help=text)
+
+
+def _apply_field_flags(args: argparse.Namespace, scene: Scene) -> None:
+    """Set the scene field of every table flag given on the command line."""
+    for flag, section, field, _, _ in _VIEW_FLAGS + _ADAPTIVE_FLAGS:
+        value = getattr(args, flag[2:])
+        if value is not None:
+            setattr(getattr(scene, section._section), field, value)
+
 
 def add_parser(sub) -> argparse.ArgumentParser:
     p = sub.add_parser("render", help="render a scan focus + context to a PNG")
@@ -47,21 +72,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
         default=(512, 512),
         help="image size in pixels",
     )
-    p.add_argument(
-        "--azimuth",
-        type=scene_value(SceneCamera, "azimuth"),
-        metavar="A",
-        help="degrees about the superior axis",
-    )
-    p.add_argument(
-        "--elevation",
-        type=scene_value(SceneCamera, "elevation"),
-        metavar="E",
-        help="degrees towards the head",
-    )
-    p.add_argument(
-        "--step", type=scene_value(Sampling, "step"), metavar="S", help="ray step in voxels"
-    )
+    _add_field_flags(p, _VIEW_FLAGS)
     p.add_argument(
         "--lines", metavar="KINDS", help="line drawings over the image: contours,suggestive"
     )
@@ -72,18 +83,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
         "one of the same view, sampled from its importance map; the report gets the "
         "detected / corrected / missed statistics against that frame",
     )
-    p.add_argument(
-        "--ratio",
-        type=scene_value(Adaptive, "ratio"),
-        metavar="R",
-        help="adaptive: high / low rate (>= 2)",
-    )
-    p.add_argument(
-        "--dilation",
-        type=scene_value(Adaptive, "dilation"),
-        metavar="K",
-        help="adaptive: k x k dilation (0, 3, 5...)",
-    )
+    _add_field_flags(p, _ADAPTIVE_FLAGS)
     p.add_argument(
         "--diagnostics",
         type=Path,
@@ -136,20 +136,11 @@ def _scene(args: argparse.Namespace, volume, scene: Scene | None) -> Scene:
         scene.focus.iso = args.iso
     if args.shading is not None:
         scene.focus.shading = args.shading
-    if args.azimuth is not None:
-        scene.camera.azimuth = args.azimuth
-    if args.elevation is not None:
-        scene.camera.elevation = args.elevation
-    if args.step is not None:
-        scene.sampling.step = args.step
     if args.adaptive:
         scene.adaptive.enabled = True
     elif args.ratio is not None or args.dilation is not None or args.diagnostics is not None:
         raise FcvrError("--ratio, --dilation and --diagnostics need --adaptive")
-    if args.ratio is not None:
-        scene.adaptive.ratio = args.ratio
-    if args.dilation is not None:
-        scene.adaptive.dilation = args.dilation
+    _apply_field_flags(args, scene)
     apply_lighting(args, scene)
     apply_region(args, scene, volume)
     if args.lines:
