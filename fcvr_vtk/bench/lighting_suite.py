@@ -331,25 +331,22 @@ def run(quick: bool = False) -> SuiteResult:
         suite="lighting",
         summary=summary,
         tables=[
-            Table(
+            Table.of_rows(
                 "Adaptive shadow-ray sampling and jitter (Table 5.1 analogue)",
-                list(quality_rows[0].keys()),
                 quality_rows,
                 note=f"Shadow step {SHADOW_STEP} voxels, ×1/8 within the quality band (a "
                 "fraction of the data range) of the isovalue. IoU of the shadowed focus pixels "
                 "(light fraction < 0.5) against a reference at a uniform 8× finer step; on the "
                 "analytic scene also against the exact shadow on the slab.",
             ),
-            Table(
+            Table.of_rows(
                 "Smooth shadow transitions (Table 5.2 analogue)",
-                list(transition_rows[0].keys()),
                 transition_rows,
                 note="Quality 0.05, jitter on; N entries into the focus surface give a full "
                 "shadow (1: hard shadows).",
             ),
-            Table(
+            Table.of_rows(
                 "Cost of the lighting on shared datasets (Table 5.3 analogue)",
-                list(cost[0].keys()) if cost else ["dataset"],
                 cost,
                 note="Each dataset with the scene fcvr open picks for it; shadows at the default "
                 "step 1, quality 0.05; AO 6 neighbours. The thesis's baseline was a per-sample "
@@ -357,18 +354,16 @@ def run(quick: bool = False) -> SuiteResult:
                 "render has an unshaded context, so its AO pays those fetches itself: the VTK "
                 "column shows what a per-sample Phong context costs here.",
             ),
-            Table(
+            Table.of_rows(
                 "Against VTK's volumetric shadows",
-                list(vtk_rows[0].keys()),
                 vtk_rows,
                 note="VTK: composite with an opacity step at the isovalue (the focus as an "
                 "opaque shaded layer), Shade on, SetVolumetricScatteringBlending(2), "
                 "GlobalIlluminationReach 1, the same light; its shadow mask is where its image "
                 "is below half of its unshadowed image. Ours: shadow step 1, quality 0.05.",
             ),
-            Table(
+            Table.of_rows(
                 "Ambient occlusion against a reference",
-                list(ao_rows[0].keys()) if ao_rows else ["dataset"],
                 ao_rows,
                 note="Context only (focus off), darkening 1, opacity weight 0. A method's "
                 "effect is the RGB change it makes to its image without it; the reference is "

@@ -326,17 +326,15 @@ def run(quick: bool = False) -> SuiteResult:
         suite="render",
         summary=summary,
         tables=[
-            Table(
+            Table.of_rows(
                 "Speed against error (step × refinement)",
-                list(rows[0].keys()),
                 rows,
                 note=f"Errors against a {REFERENCE_STEP}-voxel reference render with 10 "
                 "bisection steps; the analytic depth error is the distance along each ray to "
                 "the true sphere. The refinements take turns frame by frame.",
             ),
-            Table(
+            Table.of_rows(
                 "Hit refinement: time against error (method × iterations)",
-                list(refine_rows[0].keys()),
                 refine_rows,
                 note="bisection n: n halvings; secant n: at most n regula-falsi (Illinois) "
                 "fetches, started from the straight line through the two bracketing samples; "
@@ -344,16 +342,14 @@ def run(quick: bool = False) -> SuiteResult:
                 "step take turns frame by frame (time / bisection 10 is a same-run ratio); "
                 "errors against the reference above.",
             ),
-            Table(
+            Table.of_rows(
                 "Hit refinement: depth and normal error (analytic sphere)",
-                list(normals[0].keys()),
                 normals,
                 note="Central-difference gradient at the refined hit; normals read back via "
                 "tone shading.",
             ),
-            Table(
+            Table.of_rows(
                 "Cost against VTK's own rendering (same run, same step)",
-                list(cost_rows[0].keys()),
                 cost_rows,
                 note="composite: the same context transfer function with no focus code; "
                 "isosurface: VTK's iso-surface blend mode at the focus isovalue (no refinement, "
@@ -361,21 +357,18 @@ def run(quick: bool = False) -> SuiteResult:
                 "refinement, and VTK's two modes, take turns frame by frame; medians of "
                 "twice the repeat count.",
             ),
-            Table(
+            Table.of_rows(
                 "Gradient estimator at the hit (analytic sphere, step 0.5)",
-                list(gradient_rows[0].keys()),
                 gradient_rows,
                 note="Both run once per ray, outside the sample loop; normals read back via "
                 "tone shading.",
             ),
-            Table(
+            Table.of_rows(
                 "Layer cost (focus-only diffuse + depth pass, on request)",
-                list(layer_rows[0].keys()),
                 layer_rows,
             ),
-            Table(
+            Table.of_rows(
                 "GPU memory against the volume (no gradient or normal volume)",
-                list(memory_rows[0].keys()),
                 memory_rows,
                 note="3-D texture (one channel; 32-bit integers as 32-bit floats) plus the "
                 "1024-entry colour and opacity tables.",

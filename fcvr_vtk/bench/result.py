@@ -15,6 +15,12 @@ class Table:
     rows: list[dict[str, Any]]
     note: str = ""
 
+    @classmethod
+    def of_rows(cls, title: str, rows: list[dict[str, Any]], note: str = "") -> Table:
+        """A table whose columns are the keys of its first row (a lone ``dataset`` column when
+        there are no rows, so the report still draws a well-formed table)."""
+        return cls(title, list(rows[0]) if rows else ["dataset"], rows, note)
+
 
 @dataclasses.dataclass
 class Series:

@@ -96,9 +96,8 @@ def run(quick: bool = False) -> SuiteResult:
             f"Machine load (1-min average) {load_before[0]:.1f} before, {load_after[0]:.1f} after."
         ),
         tables=[
-            Table(
+            Table.of_rows(
                 "Table 4.4: correction in the loop, after the loop, none",
-                list(rows[0]) if rows else [],
                 rows,
                 note="Against the uniform high-rate frame of each view; the first view (no "
                 "map yet) is left out. Time: the frame (after the loop: both passes, the "

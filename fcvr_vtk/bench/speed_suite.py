@@ -325,31 +325,27 @@ def run(quick: bool = False) -> SuiteResult:
         suite="speed",
         summary=summary,
         tables=[
-            Table(
+            Table.of_rows(
                 "Table 4.2 analogue: frame time over a 360° turn",
-                list(turn_rows[0]) if turn_rows else [],
                 turn_rows,
                 note="Target: 1.5x the fixed rate's mean frame rate. Goal: σ reduced ≥ 5x, mean "
                 "within 5 % of the target. RMSE (0–255) against the fixed-rate frame of each view.",
             ),
-            Table(
+            Table.of_rows(
                 "Table 4.5: sampling rate in important pixels at equal frame time",
-                list(rate_rows[0]) if rate_rows else [],
                 rate_rows,
                 note="Both steps chosen by the time-critical controller for the frame time of a "
                 f"uniform step {STEP:g} frame (view azimuth 30°); adaptive: ratio 4, dilation 5. "
                 "Goal ≥ +40 % median.",
             ),
-            Table(
+            Table.of_rows(
                 "Tables 4.6 / 4.8: significant pixels detected, corrected, missed while turning",
-                list(class_rows[0]) if class_rows else [],
                 class_rows,
                 note="5° per frame, step 0.5, ratio 4, threshold 0.05; against the uniform frame "
                 "of each view; mean over the frames after the first. Goal: missed ≤ 1 % with 5×5.",
             ),
-            Table(
+            Table.of_rows(
                 "Fig 4.12: overhead when every pixel is important",
-                list(overhead_rows[0]) if overhead_rows else [],
                 overhead_rows,
                 note="Median of interleaved frames: the adaptive shader with a reset (all-ones) "
                 "map, its upload and read-back, against the shader without adaptive code. "
