@@ -16,13 +16,13 @@ from PySide6 import QtCore, QtWidgets
 
 import fcvr_vtk
 from fcvr_vtk import presets
+from fcvr_vtk.histogram import histogram_of
 from fcvr_vtk.initial_scene import in_hounsfield_units, initial_scene
 from fcvr_vtk.scene import Context, Scene
 from fcvr_vtk.transfer_edit import shift_points
 
 from .controls import DragHooks, ValueSlider, bracket_drags, combo
 from .focus_panel import keep_view_settings
-from .histogram_view import histogram_of
 from .scene_form import Field, SceneForm
 from .transfer_editor import TransferEditor
 

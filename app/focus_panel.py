@@ -11,14 +11,14 @@ from __future__ import annotations
 from PySide6 import QtCore, QtWidgets
 
 import fcvr_vtk
-from fcvr_vtk.histogram import Histogram
+from fcvr_vtk.histogram import Histogram, histogram_of
 from fcvr_vtk.initial_scene import in_hounsfield_units
 from fcvr_vtk.scene import (
     REFINEMENT_METHODS, SHADING_MODELS, Adaptive, Lighting, Lines, Scene, Style, TimeCritical,
 )
 
 from .controls import DragHooks, ValueSlider, bracket_drags
-from .histogram_view import IsoHistogram, histogram_of
+from .histogram_view import IsoHistogram
 from .scene_form import Field, SceneForm
 
 __all__ = ["FocusPanel", "keep_view_settings"]

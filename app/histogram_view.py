@@ -7,31 +7,16 @@ subclasses paint their overlay in :meth:`paint_overlay` and take the mouse.
 
 from __future__ import annotations
 
-import weakref
-
 import numpy as np
 from PySide6 import QtCore, QtGui, QtWidgets
 
-import fcvr_vtk
-from fcvr_vtk.histogram import Histogram, value_histogram
+from fcvr_vtk.histogram import Histogram
 
-__all__ = ["HistogramView", "IsoHistogram", "histogram_of"]
+__all__ = ["HistogramView", "IsoHistogram"]
 
 MARGIN = 4
 BAR_COLOR = QtGui.QColor(120, 120, 130)
 BACKGROUND = QtGui.QColor(28, 28, 32)
-
-
-_last: tuple[weakref.ref, Histogram] | None = None
-
-
-def histogram_of(volume: fcvr_vtk.Volume) -> Histogram:
-    """``volume``'s histogram, counted once for all the panels that show it (the last scan's
-    is kept while that scan lives)."""
-    global _last
-    if _last is None or _last[0]() is not volume:
-        _last = (weakref.ref(volume), value_histogram(volume))
-    return _last[1]
 
 
 class HistogramView(QtWidgets.QWidget):

@@ -3,7 +3,10 @@
 A folder is scanned for DICOM series on a worker; when it holds more than one 3-D series the
 :class:`~fcvr_app.series_chooser.SeriesChooser` asks which (window-modal, not blocking the event
 loop); then the series or file is loaded on a worker, with a progress bar and a Cancel button in
-the status bar. A failure is shown in the banner and leaves the scan on screen as it was.
+the status bar. The same worker counts the scan's histogram (:func:`fcvr_vtk.histogram.histogram_of`
+keeps it for the panels: on a 300 × 512 × 512 scan the count takes seconds, which the GUI thread
+would otherwise spend when the panels follow the new scan). A failure is shown in the banner and
+leaves the scan on screen as it was.
 """
 
 from __future__ import annotations
@@ -14,6 +17,7 @@ from pathlib import Path
 from PySide6 import QtCore, QtWidgets
 
 from fcvr_vtk.errors import FcvrError
+from fcvr_vtk.histogram import histogram_of
 from fcvr_vtk.io import DicomScan, load, scan_dicom
 from fcvr_vtk.volume import Volume
 
@@ -25,7 +29,7 @@ MAX_RECENT = 10
 FILE_FILTER = (
     "Scans (*.nii *.nii.gz *.nrrd *.nhdr *.mha *.mhd *.vti *.dcm);;DICOM (*.dcm *);;All files (*)"
 )
-_STAGES = {"scan": "Scanning the folder", "read": "Reading"}
+_STAGES = {"scan": "Scanning the folder", "read": "Reading", "histogram": "Counting values"}
 
 Loaded = Callable[[Volume, Path], None]
 
@@ -112,7 +116,11 @@ class Opener(QtCore.QObject):
 
     def _load(self, source: Path | DicomScan, series: str | None, path: Path, then: Loaded) -> None:
         def work(report):
-            return load(source, series, progress=report)
+            volume = load(source, series, progress=report)
+            report(0, 1, "histogram")
+            histogram_of(volume)  # here, not when the panels first draw it on the GUI thread
+            report(1, 1, "histogram")
+            return volume
 
         def done(volume: Volume) -> None:
             if isinstance(source, DicomScan) and source.unreadable:

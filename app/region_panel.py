@@ -192,7 +192,9 @@ class RegionPanel(QtWidgets.QWidget):
         """Follow another scan (the window opened one): the reset and the mask use its grid."""
         self.volume = volume
         self.mask_label.clear()
-        self.follow()
+        # the region and clip sections were followed (and drawn) as the scene took the new
+        # scan's: this re-places the widgets without a second full frame of the new scan
+        self.follow(render=False)
 
     def reset_all(self) -> None:
         """The region on the volume's centre at a quarter of its size, the crop box on its
@@ -211,8 +213,9 @@ class RegionPanel(QtWidgets.QWidget):
         if path == "" or path.startswith(("region", "clip")):
             self.follow()
 
-    def follow(self) -> None:
-        """Show the scene's region and clip sections, in the panel and as 3-D widgets."""
+    def follow(self, render: bool = True) -> None:
+        """Show the scene's region and clip sections, in the panel and as 3-D widgets
+        (``render``: draw the frame now)."""
         region, clip = self.scene.region, self.scene.clip
         self._following = True
         try:
@@ -234,7 +237,7 @@ class RegionPanel(QtWidgets.QWidget):
             self._follow_lens(region.kind == "lens")
         finally:
             self._following = False
-        if self.plotter.iren is not None:  # (not after the view closed)
+        if render and self.plotter.iren is not None:  # (not after the view closed)
             self.plotter.render()
 
     def _follow_planes(self, planes) -> None:

@@ -148,7 +148,7 @@ class MainWindow(QtWidgets.QMainWindow):
     def _detach(self) -> None:
         self.speed.close()
         self.lines.close()
-        self.handle.remove()
+        self.handle.remove(render=False)  # the next scan's first frame, or the window closing
 
     def show_volume(
         self,

@@ -10,12 +10,14 @@ it (an 8-bit scan's 256 values are 256 bins), so no bin mixes two values.
 from __future__ import annotations
 
 import dataclasses
+import threading
+import weakref
 
 import numpy as np
 
 from .volume import Volume
 
-__all__ = ["Histogram", "value_histogram", "DEFAULT_BINS"]
+__all__ = ["Histogram", "value_histogram", "histogram_of", "DEFAULT_BINS"]
 
 DEFAULT_BINS = 256
 #: voxels per slab read at once
@@ -88,3 +90,20 @@ def value_histogram(volume: Volume, bins: int = DEFAULT_BINS) -> Histogram:
             chunk = chunk[np.isfinite(chunk)]
         counts += np.histogram(chunk, bins=n, range=(edges[0], edges[-1]))[0]
     return Histogram(edges=edges, counts=counts)
+
+
+#: volume -> its histogram (DEFAULT_BINS), kept while the volume lives
+_COUNTED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+_COUNTED_LOCK = threading.Lock()
+
+
+def histogram_of(volume: Volume) -> Histogram:
+    """``volume``'s histogram (:data:`DEFAULT_BINS`), counted once and kept while the volume
+    lives; thread-safe (the first caller counts, e.g. a loading worker, later ones look up)."""
+    with _COUNTED_LOCK:
+        found = _COUNTED.get(volume)
+    if found is None:
+        found = value_histogram(volume)
+        with _COUNTED_LOCK:
+            found = _COUNTED.setdefault(volume, found)
+    return found

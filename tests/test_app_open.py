@@ -79,7 +79,7 @@ def test_a_dropped_file_is_opened(window, qtbot, tmp_path):
 
 
 def test_the_multi_series_folder_shows_the_chooser_and_the_gui_thread_stays_free(
-    window, qtbot, shared_data
+    window, qtbot, shared_data, monkeypatch
 ):
     """The chooser lists the four series with the default (the largest 3-D series) selected;
     the load of the chosen 175-slice series runs on a worker: a 10 ms timer on the GUI thread
@@ -87,8 +87,23 @@ def test_the_multi_series_folder_shows_the_chooser_and_the_gui_thread_stays_free
     time), and 90 % of the ticks come within 100 ms of wall time: on a shared two-core machine
     the wall clock also counts other processes' turns, while a worker holding the GIL, or a
     render on the GUI thread, holds up every tick (before the view stopped re-rendering on
-    sibling repaints, every tick waited 1.1-1.6 s)."""
+    sibling repaints, every tick waited 1.1-1.6 s). The scan's histogram is counted on that
+    worker too, not when the panels take the new scan (on the GUI thread: 0.9 s for a
+    512 x 512 x 275 CT)."""
+    import threading
+
     from PySide6 import QtCore
+
+    import fcvr_vtk.histogram as hist
+
+    counted_on = []
+    real_count = hist.value_histogram
+
+    def counting(volume, *args, **kwargs):
+        counted_on.append(threading.current_thread())
+        return real_count(volume, *args, **kwargs)
+
+    monkeypatch.setattr(hist, "value_histogram", counting)
 
     folder = shared_data / "mr-brain-multiseries-dicom"
     window.open_path(folder)
@@ -119,6 +134,10 @@ def test_the_multi_series_folder_shows_the_chooser_and_the_gui_thread_stays_free
     qtbot.waitUntil(lambda: not window.opener.busy, timeout=60_000)
     timer.stop()
     assert window.volume.dimensions[:2] == (192, 192) and window.volume.modality == "MR"
+    assert counted_on and threading.main_thread() not in counted_on, "the GUI thread counted"
+    shown = window.panel("Focus").histogram
+    assert shown is hist.histogram_of(window.volume) is window.panel("Context").editor.histogram
+    assert shown.total == np.isfinite(window.volume.array).sum()
     assert len(gaps) >= 10, "the load was too quick to measure anything"
     assert max(work) < 0.1, f"the GUI thread worked {max(work) * 1000:.0f} ms at a stretch"
     assert np.quantile(gaps, 0.9) < 0.1, f"ticks held up: {sorted(gaps)[-5:]}"

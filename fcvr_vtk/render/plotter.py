@@ -204,8 +204,9 @@ class FocusContextHandle(SceneHolder):
         if not self._removed and self.focus_context.check_compile():
             plotter.render_window.Render()
 
-    def remove(self) -> None:
-        """Take the volume and the line layer out of the plotter and stop observing."""
+    def remove(self, render: bool = True) -> None:
+        """Take the volume and the line layer out of the plotter and stop observing;
+        ``render=False`` leaves the frame to the next render (e.g. another volume's first)."""
         if self._removed:
             return
         self._removed = True
@@ -219,7 +220,8 @@ class FocusContextHandle(SceneHolder):
         self.overlay.detach()
         self.style_pass.detach()
         self.focus_context.close()
-        self.plotter.render()
+        if render:
+            self.plotter.render()
 
 
 def add_focus_context(
