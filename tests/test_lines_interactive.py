@@ -95,3 +95,39 @@ def test_a_search_of_only_the_line_faces_finds_the_full_mode_lines(extractor):
     selected = {k: tiles_of(surface, f) for k, f in full._previous.items() if len(f)}
     found = full._lines(surface, eye, selected, 1, MIN_ANGLE_DEG, MIN_STRENGTH)
     assert_same(lines, _polydata(found))
+
+
+def test_every_vertex_has_one_owner_tile_and_each_tile_lists_the_others_it_uses(extractor):
+    """The own runs partition the vertices; a tile's faces use its own run and its foreign
+    list, exactly (a slow per-tile set comparison)."""
+    surface = extractor.surface
+    own, fstart = surface.tile_own_start, surface.tile_foreign_start
+    assert own[0] == 0 and own[-1] == len(surface.points) and (np.diff(own) >= 0).all()
+    for t in range(0, surface.tiles.count, 7):
+        used = set(surface.faces[surface.tiles.start[t] : surface.tiles.start[t + 1]].ravel())
+        mine = set(range(own[t], own[t + 1]))
+        foreign = surface.tile_foreign[fstart[t] : fstart[t + 1]]
+        assert len(set(foreign)) == len(foreign)
+        assert used == mine | set(foreign) and not mine & set(foreign)
+        owners = np.searchsorted(own, foreign, side="right") - 1
+        assert np.array_equal(surface.tile_foreign_owner[fstart[t] : fstart[t + 1]], owners)
+
+
+def test_a_view_of_a_few_tiles_evaluates_the_vertices_their_skipped_neighbours_own(extractor):
+    """Searching only the line tiles of view A, right after a view B that left every vertex
+    value stale, gives view A's full-mode lines: the vertices those tiles share with skipped
+    tiles were evaluated for A."""
+    from test_lines_robust import assert_same
+
+    from fcvr_vtk.lines.extract import MIN_ANGLE_DEG, MIN_STRENGTH, _polydata, tiles_of
+
+    a, b = Camera(azimuth=40, elevation=25), Camera(azimuth=130, elevation=-30)
+    full = extractor.clone()
+    lines = full.extract(a, min_length=0)
+    selected = {k: tiles_of(full.surface, f) for k, f in full._previous.items() if len(f)}
+    follow = extractor.clone()
+    follow.extract(b)
+    found = follow._lines(
+        follow.surface, eye_of(a, follow.volume), selected, 1, MIN_ANGLE_DEG, MIN_STRENGTH
+    )
+    assert_same(lines, _polydata(found))

@@ -6,10 +6,12 @@ the isosurface inside each cell; with φ known at the isosurface's vertices, lin
 along the mesh edges gives the crossing points, and each triangle whose vertices do not all share
 a sign holds one segment between two of them.
 
-The sign of φ is evaluated at the vertices of the face clusters (tiles) a view visits — never
-for the whole surface — so a view costs what the clusters it visits cost (the face-cluster
-hierarchy, :func:`.view.cluster_visibility`, decides which); then each visited face reads its
-three signs.
+A view evaluates n·v and κ_r once at each vertex of the face clusters (tiles) it visits —
+never for the whole surface — so it costs what the clusters it visits cost (the face-cluster
+hierarchy, :func:`.view.cluster_visibility`, decides which): :func:`vertex_values` over the
+visited tiles (each vertex once, by the tile that owns it or, when that one is skipped, by the
+tiles that use it), then :func:`face_segments`, where each visited face reads its three signs,
+for both kinds in one pass.
 
 A crossing point is identified by its mesh edge, so the two triangles sharing an edge produce the
 same node and chaining is exact. Segments are oriented with φ ≥ 0 on their left (triangles are
@@ -27,7 +29,7 @@ import numpy as np
 
 from ..jit import inline, kernel
 
-__all__ = ["CONTOUR", "SUGGESTIVE", "W2_MIN", "contour_segments", "suggestive_segments", "number",
+__all__ = ["CONTOUR", "SUGGESTIVE", "W2_MIN", "vertex_values", "face_segments", "number",
            "contour_nodes", "suggestive_nodes", "kept"]
 
 CONTOUR, SUGGESTIVE = 0, 1
@@ -76,14 +78,9 @@ def facing(points, normals, v, e, sp):
 
 
 @inline
-def radial(points, normals, shape, k1, k2, v, e, sp):
-    """κ_r = wᵀ S w / |w|² at vertex ``v`` (w = v − (n·v) n, the same with d for v); where the
-    view is along the normal the radial direction is undefined and κ_r is the mean curvature, a
-    value between κ2 and κ1 like any κ_r, so that it creates no crossing on a face that could
-    not have one."""
-    x, y, z = toward_eye(points, v, e, sp)
-    nx, ny, nz = normals[v, 0], normals[v, 1], normals[v, 2]
-    nd = nx * x + ny * y + nz * z
+def _radial_at(x, y, z, nx, ny, nz, nd, shape, k1, k2, v):
+    """κ_r at vertex ``v`` of normal n, d = (x, y, z) towards the eye and nd = n·d (see
+    :func:`radial`)."""
     wx, wy, wz = x - nd * nx, y - nd * ny, z - nd * nz
     ww = wx * wx + wy * wy + wz * wz
     wsw = (
@@ -98,6 +95,30 @@ def radial(points, normals, shape, k1, k2, v, e, sp):
 
 
 @inline
+def radial(points, normals, shape, k1, k2, v, e, sp):
+    """κ_r = wᵀ S w / |w|² at vertex ``v`` (w = v − (n·v) n, the same with d for v); where the
+    view is along the normal the radial direction is undefined and κ_r is the mean curvature, a
+    value between κ2 and κ1 like any κ_r, so that it creates no crossing on a face that could
+    not have one."""
+    x, y, z = toward_eye(points, v, e, sp)
+    nx, ny, nz = normals[v, 0], normals[v, 1], normals[v, 2]
+    nd = nx * x + ny * y + nz * z
+    return _radial_at(x, y, z, nx, ny, nz, nd, shape, k1, k2, v)
+
+
+@inline
+def _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, positive, near, values):
+    """The sign of n·v at vertex ``v``, whether n·v ≥ ``near_min`` and κ_r (float32): one
+    pass over the vertex's data."""
+    x, y, z = toward_eye(points, v, e, sp)
+    nx, ny, nz = normals[v, 0], normals[v, 1], normals[v, 2]
+    nd = nx * x + ny * y + nz * z
+    positive[v] = nd >= 0
+    near[v] = nd / math.sqrt(x * x + y * y + z * z) >= near_min
+    values[v] = np.float32(_radial_at(x, y, z, nx, ny, nz, nd, shape, k1, k2, v))
+
+
+@inline
 def _emit(face_edges, f, code, i, start, end, face):
     """Segment ``i``: the one crossing face ``f`` whose vertex signs make ``code`` (1–6)."""
     start[i] = face_edges[f, _LEAVE[code]]
@@ -106,59 +127,63 @@ def _emit(face_edges, f, code, i, start, end, face):
 
 
 @kernel
-def contour_segments(tiles, tile_vertex_start, tile_vertices, tile_start, faces, face_edges,
-                     points, normals, e, sp, positive, start, end, face):
-    """Oriented segments of n·v = 0 on the faces of ``tiles``, tile by tile: the sign of n·v at
-    the tile's vertices, then its faces (while they are in cache). Writes the start and end
-    edges and the face of each segment; returns how many.
-
-    A vertex shared by tiles of two threads is written by both with the same value, and every
-    face reads only vertices its own tile wrote, so the result does not depend on the threads.
-    """
-    count = 0
+def vertex_values(tiles, visited, own_start, foreign_start, foreign, foreign_owner, points,
+                  normals, shape, k1, k2, e, sp, near_min, with_radial, positive, near, values):
+    """The per-vertex values of a view at every vertex of ``tiles``, each once: the tile's own
+    run of vertices, then those of its foreign vertices whose owner tile is not ``visited`` (a
+    visited owner evaluates them itself). The sign of n·v, and ``with_radial`` also the near
+    test and κ_r (:func:`_evaluate`). Two threads may write the same foreign vertex, with the
+    same value; faces read the values only after every thread is done (:func:`face_segments`),
+    so the result does not depend on the threads."""
     for q in range(len(tiles)):
         t = tiles[q]
-        for i in range(tile_vertex_start[t], tile_vertex_start[t + 1]):
-            v = tile_vertices[i]
-            positive[v] = facing_sign(points, normals, v, e, sp) >= 0
-        for f in range(tile_start[t], tile_start[t + 1]):
-            a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
-            code = positive[a] | (positive[b] << 1) | (positive[c] << 2)
-            if code == 0 or code == 7:
-                continue
-            _emit(face_edges, f, code, count, start, end, face)
-            count += 1
-    return count
+        # the branch outside the loops: inside, it makes the loop ~5× slower (measured)
+        if with_radial:
+            for v in range(own_start[t], own_start[t + 1]):
+                _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, positive, near,
+                          values)
+            for i in range(foreign_start[t], foreign_start[t + 1]):
+                if not visited[foreign_owner[i]]:
+                    _evaluate(points, normals, shape, k1, k2, foreign[i], e, sp, near_min,
+                              positive, near, values)
+        else:
+            for v in range(own_start[t], own_start[t + 1]):
+                positive[v] = facing_sign(points, normals, v, e, sp) >= 0
+            for i in range(foreign_start[t], foreign_start[t + 1]):
+                if not visited[foreign_owner[i]]:
+                    v = foreign[i]
+                    positive[v] = facing_sign(points, normals, v, e, sp) >= 0
 
 
 @kernel
-def suggestive_segments(tiles, tile_vertex_start, tile_vertices, tile_start, ids, faces,
-                        face_edges, points, normals, shape, k1, k2, e, sp, near_min, near,
-                        values, stamp, view_id, start, end, face):
-    """Oriented segments of κ_r = 0 on the candidate faces (``ids``, positions per tile in
-    ``tile_start``) of ``tiles`` that have a vertex with n·v ≥ ``near_min`` (the cheap
-    front-facing pre-test; the exact test is at the crossing points).
-
-    Per tile: n·v and κ_r (float32, ``values``, stamped with ``view_id`` so that
-    :func:`suggestive_nodes` reads κ_r where it was computed) at its vertices, then its candidate
-    faces. As in :func:`contour_segments`, the result does not depend on the threads."""
-    count = 0
+def face_segments(tiles, contour_on, suggestive_on, tile_start, candidate_start, candidates,
+                  faces, face_edges, positive, near, values, c_start, c_end, c_face, s_start,
+                  s_end, s_face):
+    """Oriented segments of n·v = 0 on the faces of the ``tiles`` that are ``contour_on``, and
+    of κ_r = 0 on the candidate faces (``candidates``, per tile ``candidate_start``) of those
+    that are ``suggestive_on`` and have a vertex with n·v ≥ the near bound (the cheap
+    front-facing pre-test; the exact test is at the crossing points), from the values of
+    :func:`vertex_values`. Writes the start and end edges and the face of each segment; returns
+    how many of each kind."""
+    nc = ns = 0
     for q in range(len(tiles)):
         t = tiles[q]
-        for i in range(tile_vertex_start[t], tile_vertex_start[t + 1]):
-            v = tile_vertices[i]
-            near[v] = facing(points, normals, v, e, sp) >= near_min
-            values[v] = np.float32(radial(points, normals, shape, k1, k2, v, e, sp))
-            stamp[v] = view_id
-        for p in range(tile_start[t], tile_start[t + 1]):
-            f = ids[p]
-            a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
-            code = (values[a] >= 0) | ((values[b] >= 0) << 1) | ((values[c] >= 0) << 2)
-            if code == 0 or code == 7 or not (near[a] or near[b] or near[c]):
-                continue
-            _emit(face_edges, f, code, count, start, end, face)
-            count += 1
-    return count
+        if contour_on[t]:
+            for f in range(tile_start[t], tile_start[t + 1]):
+                a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
+                code = positive[a] | (positive[b] << 1) | (positive[c] << 2)
+                if code != 0 and code != 7:
+                    _emit(face_edges, f, code, nc, c_start, c_end, c_face)
+                    nc += 1
+        if suggestive_on[t]:
+            for p in range(candidate_start[t], candidate_start[t + 1]):
+                f = candidates[p]
+                a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
+                code = (values[a] >= 0) | ((values[b] >= 0) << 1) | ((values[c] >= 0) << 2)
+                if code != 0 and code != 7 and (near[a] or near[b] or near[c]):
+                    _emit(face_edges, f, code, ns, s_start, s_end, s_face)
+                    ns += 1
+    return nc, ns
 
 
 @kernel
@@ -247,7 +272,7 @@ def _face_gradient(faces, f, points, phi, wx, wy, wz):
 
 @kernel
 def suggestive_nodes(edges, edge_faces, faces, node_edge, lo, hi, points, normals, shape, k1, k2,
-                     e, sp, values, stamp, view_id, min_sin, min_strength, unit, out_points,
+                     e, sp, values, face_tile, visited, min_sin, min_strength, unit, out_points,
                      out_strength, out_ok):
     """Crossing points of κ_r = 0 on nodes [lo, hi), their strength D_ŵ κ_r · ``unit`` and whether
     they pass DeCarlo et al.'s (2003) tests: D_w κ_r > 0, n·v ≥ sin θ_c and strength ≥ t_d.
@@ -255,8 +280,8 @@ def suggestive_nodes(edges, edge_faces, faces, node_edge, lo, hi, points, normal
     D_ŵ κ_r is the area-weighted mean gradient of the linear κ_r over the two triangles of the
     crossed edge, along ŵ = w/|w|; 0 where both are degenerate. It is computed only at the points
     that pass the angle test (the others are dropped whatever their strength; theirs is left 0).
-    κ_r at a vertex is the segment pass's float32 value where it computed one this view
-    (``stamp``), else the same computation.
+    κ_r at a vertex is :func:`vertex_values`' float32 value where it computed one this view (on
+    the faces of ``visited`` tiles), else the same computation.
     """
     phi = np.empty((2, 3))
     for k in range(lo, hi):
@@ -266,9 +291,10 @@ def suggestive_nodes(edges, edge_faces, faces, node_edge, lo, hi, points, normal
         a, b = edges[edge, 0], edges[edge, 1]
         for side in range(side_count):  # κ_r at the corners of both triangles
             f = edge_faces[edge, side]
+            known = visited[face_tile[f]]
             for i in range(3):
                 v = faces[f, i]
-                if stamp[v] == view_id:
+                if known:
                     phi[side, i] = values[v]
                 else:
                     phi[side, i] = np.float32(radial(points, normals, shape, k1, k2, v, e, sp))

@@ -135,7 +135,6 @@ class LineExtractor:
         self._previous: dict[str, np.ndarray] = {}
         self._previous_eye: Eye | None = None
         self._scratch: _Scratch | None = None
-        self._view_id = 0
         self.timings: dict[str, float] = {}
 
     def clone(self) -> LineExtractor:
@@ -213,55 +212,59 @@ class LineExtractor:
         crossing points, then each kind's chaining beside the other's; the faces carrying lines
         seed interactive mode."""
         view = _view(eye)
-        n = len(surface.points)
         if self._scratch is None:
-            self._scratch = _Scratch(n, len(surface.edges))
+            self._scratch = _Scratch(len(surface.points), len(surface.edges))
         scratch = self._scratch
-        self._view_id += 1
         near_min = math.sin(math.radians(min_angle_deg)) - FRONT_SLACK
-        tile_faces = {
-            "contours": surface.tiles.start,
-            "suggestive": surface.suggestive_tile_start,
-        }
-        vertex_count = np.diff(surface.tile_vertex_start)
-        chosen = {k: np.flatnonzero(m) for k, m in selected.items()}
-        self.timings["faces_visited"] = sum(
-            int(np.diff(tile_faces[k]).take(c).sum()) for k, c in chosen.items()
-        ) / max(1, len(surface.faces) * len(chosen))
+        count = surface.tiles.count
+        off = np.zeros(count, bool)
+        contour_on = selected.get("contours", off)
+        suggestive_on = selected.get("suggestive", off)
+        visited = contour_on | suggestive_on
+        union = np.flatnonzero(visited)
+        face_count = np.diff(surface.tiles.start) * contour_on
+        candidate_count = np.diff(surface.suggestive_tile_start) * suggestive_on
+        self.timings["faces_visited"] = (
+            int(face_count.sum()) + int(candidate_count.sum())
+        ) / max(1, len(surface.faces) * len(selected))
+        weight = (
+            np.diff(surface.tile_own_start) + np.diff(surface.tile_foreign_start) + face_count
+            + candidate_count
+        )
+        parts = _split_ids(union, weight, threads)
+        with_radial = "suggestive" in selected
 
-        def segments(task):
-            kind, part = task
-            size = int(np.diff(tile_faces[kind]).take(part).sum())
-            start, end = np.empty(size, np.int32), np.empty(size, np.int32)
-            face = np.empty(size, np.int64)
-            tiling = (part, surface.tile_vertex_start, surface.tile_vertices, tile_faces[kind])
-            if kind == "contours":
-                count = crossings.contour_segments(
-                    *tiling, surface.faces, surface.face_edges, surface.points, surface.normals,
-                    *view, scratch.positive, start, end, face,
-                )
-            else:
-                count = crossings.suggestive_segments(
-                    *tiling, surface.suggestive_faces, surface.faces, surface.face_edges,
-                    surface.points, surface.normals, surface.shape, surface.k1, surface.k2, *view,
-                    near_min, scratch.near, scratch.kr, scratch.stamp, self._view_id, start, end, face,
-                )
-            return start[:count], end[:count], face[:count]
+        def evaluate(part):
+            crossings.vertex_values(
+                part, visited, surface.tile_own_start, surface.tile_foreign_start,
+                surface.tile_foreign, surface.tile_foreign_owner, surface.points,
+                surface.normals, surface.shape, surface.k1, surface.k2, *view, near_min,
+                with_radial, scratch.positive, scratch.near, scratch.kr,
+            )
 
-        weight = {k: vertex_count + np.diff(tile_faces[k]) for k in chosen}
-        tasks = [(k, p) for k, c in chosen.items() for p in _split_ids(c, weight[k], threads)]
-        found: dict[str, list] = {k: [] for k in chosen}
-        for (kind, _), result in zip(tasks, map_ordered(segments, tasks, threads)):
-            found[kind].append(result)
+        def segments(part):
+            nc, ns = int(face_count.take(part).sum()), int(candidate_count.take(part).sum())
+            c = [np.empty(nc, np.int32) for _ in range(3)]
+            s = [np.empty(ns, np.int32) for _ in range(3)]
+            nc, ns = crossings.face_segments(
+                part, contour_on, suggestive_on, surface.tiles.start,
+                surface.suggestive_tile_start, surface.suggestive_faces, surface.faces,
+                surface.face_edges, scratch.positive, scratch.near, scratch.kr, *c, *s,
+            )
+            return [x[:nc] for x in c], [x[:ns] for x in s]
+
+        map_ordered(evaluate, parts, threads)  # every value, before any face reads one
+        found = list(zip(*map_ordered(segments, parts, threads))) or [[], []]
+        found = {k: found[i] for i, k in enumerate(KINDS) if k in selected}
 
         def numbered(kind):
             start, end, face = (np.concatenate(x) for x in zip(*found[kind] or [[_NONE] * 3]))
             return (*crossings.number(start, end, scratch.node_of(kind)), face)
 
-        kinds = list(chosen)
+        kinds = list(selected)
         nodes = dict(zip(kinds, map_ordered(numbered, kinds, min(threads, len(kinds)))))
         values = self._node_values(
-            surface, eye, nodes, threads, min_angle_deg, min_strength
+            surface, eye, nodes, threads, min_angle_deg, min_strength, visited
         )
 
         def polylines(kind):
@@ -285,9 +288,9 @@ class LineExtractor:
         self._previous_eye = eye
         return out
 
-    def _node_values(self, surface, eye, numbered, threads, min_angle_deg, min_strength):
+    def _node_values(self, surface, eye, numbered, threads, min_angle_deg, min_strength, visited):
         """Points, strengths and (suggestive) threshold tests of every kind's crossing points,
-        in packets of nodes."""
+        in packets of nodes (κ_r is known at the vertices of the ``visited`` tiles)."""
         view = _view(eye)
         out = {}
         tasks = []
@@ -311,7 +314,7 @@ class LineExtractor:
                 crossings.suggestive_nodes(
                     surface.edges, surface.edge_faces, surface.faces, node_edge, lo, hi,
                     surface.points, surface.normals, surface.shape, surface.k1, surface.k2,
-                    *view, self._scratch.kr, self._scratch.stamp, self._view_id,
+                    *view, self._scratch.kr, surface.tiles.face_tile, visited,
                     math.sin(math.radians(min_angle_deg)), min_strength,
                     surface.feature_size**2, points, strength, ok,
                 )
@@ -339,15 +342,14 @@ _NONE = np.zeros(0, np.int32)
 
 
 class _Scratch:
-    """Per-view work arrays of one extractor, allocated once: sign bytes and κ_r (float32, with
-    its stamp) per vertex, and per kind one int32 per mesh edge for :func:`.crossings.number`
-    (left all −1 after each use), so that both kinds are numbered side by side."""
+    """Per-view work arrays of one extractor, allocated once: sign bytes and κ_r (float32) per
+    vertex, and per kind one int32 per mesh edge for :func:`.crossings.number` (left all −1
+    after each use), so that both kinds are numbered side by side."""
 
     def __init__(self, n_vertices: int, n_edges: int) -> None:
-        self.positive = np.empty(n_vertices, np.uint8)
-        self.near = np.empty(n_vertices, np.uint8)
-        self.kr = np.empty(n_vertices, np.float32)
-        self.stamp = np.full(n_vertices, -1, np.int64)  # view number of each κ_r
+        self.positive = np.zeros(n_vertices, np.uint8)
+        self.near = np.zeros(n_vertices, np.uint8)
+        self.kr = np.zeros(n_vertices, np.float32)
         self.n_edges = n_edges
         self._node_of: dict[str, np.ndarray] = {}
 

@@ -21,7 +21,6 @@ __all__ = [
     "to_world",
     "hyperbolic_faces",
     "renumber",
-    "cluster_vertices",
 ]
 
 
@@ -224,24 +223,3 @@ def renumber(faces, n_vertices):
                 n += 1
             out[f, j] = new[v]
     return out, old[:n].copy()
-
-
-@kernel
-def cluster_vertices(faces, start, n_vertices):
-    """The vertices of each range r of faces (``faces[start[r]:start[r + 1]]``), each once, in
-    order of first use: ``ids[offsets[r]:offsets[r + 1]]``."""
-    stamp = np.full(n_vertices, -1, np.int64)
-    ids = np.empty(3 * faces.shape[0], np.int32)
-    offsets = np.empty(len(start), np.int64)
-    n = 0
-    for r in range(len(start) - 1):
-        offsets[r] = n
-        for f in range(start[r], start[r + 1]):
-            for j in range(3):
-                v = faces[f, j]
-                if stamp[v] != r:
-                    stamp[v] = r
-                    ids[n] = v
-                    n += 1
-    offsets[len(start) - 1] = n
-    return offsets, ids[:n].copy()

@@ -29,7 +29,7 @@ from ..volume import Volume
 from . import derivatives as d
 from . import mesh
 from .parallel import map_ordered
-from .tiles import TILE, Tiles
+from .tiles import TILE, Tiles, vertex_owners
 
 __all__ = ["IsoSurface", "build_surface", "BLOCK"]
 
@@ -73,8 +73,11 @@ class IsoSurface:
         The same for each tile: the second level of the face-cluster hierarchy.
     tile_block_start : (B + 1,) int64
         Tiles of block b are ``tile_block_start[b]:tile_block_start[b + 1]``.
-    tile_vertex_start, tile_vertices : (T + 1,) int64, (≈ 1.3 N,) int32
-        Vertices of tile t, each once: ``tile_vertices[tile_vertex_start[t]:…[t + 1]]``.
+    tile_own_start, tile_foreign_start, tile_foreign, tile_foreign_owner : (T + 1,) int64,
+        (T + 1,) int64, (≈ 0.3 N,) int32, (≈ 0.3 N,) int32
+        Vertices tile t evaluates in a view (:func:`.tiles.vertex_owners`): its own
+        ``tile_own_start[t]:…[t + 1]``, and the others its faces use,
+        ``tile_foreign[tile_foreign_start[t]:…[t + 1]]``, with their owner tiles.
     suggestive_faces : (S,) int64
         Indices of faces that can carry a suggestive contour in some view (sorted).
     suggestive_block_start : (B + 1,) int64
@@ -115,8 +118,10 @@ class IsoSurface:
     tile_sphere_center: np.ndarray
     tile_sphere_radius: np.ndarray
     tile_block_start: np.ndarray
-    tile_vertex_start: np.ndarray
-    tile_vertices: np.ndarray
+    tile_own_start: np.ndarray
+    tile_foreign_start: np.ndarray
+    tile_foreign: np.ndarray
+    tile_foreign_owner: np.ndarray
     suggestive_faces: np.ndarray
     suggestive_block_start: np.ndarray
     suggestive_tile_start: np.ndarray
@@ -154,8 +159,10 @@ class IsoSurface:
             tile_sphere_center=f3,
             tile_sphere_radius=f3[:, 0],
             tile_block_start=np.zeros(1, np.int64),
-            tile_vertex_start=np.zeros(1, np.int64),
-            tile_vertices=np.zeros(0, np.int32),
+            tile_own_start=np.zeros(1, np.int64),
+            tile_foreign_start=np.zeros(1, np.int64),
+            tile_foreign=np.zeros(0, np.int32),
+            tile_foreign_owner=np.zeros(0, np.int32),
             suggestive_faces=i0,
             suggestive_block_start=np.zeros(1, np.int64),
             suggestive_tile_start=np.zeros(1, np.int64),
@@ -295,11 +302,11 @@ def build_surface(
     tasks = (
         bounded,
         lambda: mesh.edges(faces, len(points)),
-        lambda: mesh.cluster_vertices(faces, tiles.start, len(points)),
+        lambda: vertex_owners(faces, tiles.start, len(points)),
         median,
         lambda: mesh.hyperbolic_faces(faces, k1, k2),
     )
-    (block_bounds, tile_bounds), edge_table, tile_vertices, gmed, sfaces = map_ordered(
+    (block_bounds, tile_bounds), edge_table, owners, gmed, sfaces = map_ordered(
         lambda task: task(), tasks, threads
     )
     edges, face_edges, edge_faces = edge_table
@@ -326,8 +333,10 @@ def build_surface(
         tile_sphere_center=tile_bounds[2],
         tile_sphere_radius=tile_bounds[3],
         tile_block_start=np.searchsorted(tiles.block, np.arange(len(start))).astype(np.int64),
-        tile_vertex_start=tile_vertices[0],
-        tile_vertices=tile_vertices[1],
+        tile_own_start=owners[0],
+        tile_foreign_start=owners[1],
+        tile_foreign=owners[2],
+        tile_foreign_owner=owners[3],
         suggestive_faces=sfaces,
         suggestive_block_start=np.searchsorted(sfaces, start),
         suggestive_tile_start=np.searchsorted(sfaces, tiles.start),

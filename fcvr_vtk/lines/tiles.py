@@ -19,7 +19,9 @@ import math
 
 import numpy as np
 
-__all__ = ["Tiles", "TILE", "RING_DEG", "rings_for"]
+from ..jit import kernel
+
+__all__ = ["Tiles", "TILE", "RING_DEG", "rings_for", "vertex_owners"]
 
 #: edge length, in cells, of a tile (divides the block edge)
 TILE = 4
@@ -91,3 +93,40 @@ class Tiles:
         for _ in range(rings):
             on[: self.count] = np.logical_or.reduce(on.take(self.neighbours), axis=0)
         return on[: self.count]
+
+
+@kernel
+def vertex_owners(faces, start, n_vertices):
+    """Which tile evaluates each vertex once per view: its owner, the tile of the first face
+    using it. Vertices are numbered in order of first use by the sorted faces, so tile t owns
+    the contiguous run ``own[t]:own[t + 1]``; the other vertices its faces use (owned by an
+    earlier tile, which a view may skip) are ``foreign[foreign_start[t]:foreign_start[t + 1]]``,
+    each once, with their owners in ``foreign_owner``. Returns (own, foreign_start, foreign,
+    foreign_owner)."""
+    count = len(start) - 1
+    own = np.empty(count + 1, np.int64)
+    owner = np.empty(n_vertices, np.int32)
+    stamp = np.full(n_vertices, -1, np.int32)
+    foreign = np.empty(3 * faces.shape[0], np.int32)
+    foreign_start = np.empty(count + 1, np.int64)
+    used = n = 0
+    for t in range(count):
+        own[t] = used
+        foreign_start[t] = n
+        for f in range(start[t], start[t + 1]):
+            for j in range(3):
+                v = faces[f, j]
+                if v >= used:  # first use (first-use numbering: v == used)
+                    for u in range(used, v + 1):
+                        owner[u] = t
+                    used = v + 1
+                elif owner[v] != t and stamp[v] != t:
+                    stamp[v] = t
+                    foreign[n] = v
+                    n += 1
+    own[count] = used
+    foreign_start[count] = n
+    foreign_owner = np.empty(n, np.int32)
+    for i in range(n):
+        foreign_owner[i] = owner[foreign[i]]
+    return own, foreign_start, foreign[:n].copy(), foreign_owner
