@@ -3,8 +3,11 @@ background) and a turntable (PNG sequence, MP4 or GIF) with a progress bar and c
 
 Both render the scene offscreen with :mod:`fcvr_vtk.export` from the view as the mouse left it
 (so the picture has the scene's style and lines at any size, not the window's pixels). The
-turntable is rendered one frame per turn of the event loop: the progress dialog stays live and
-its Cancel removes what was written.
+turntable runs wholly on a worker thread (:class:`~fcvr_app.worker.Task`): its offscreen window
+is made, rendered into and encoded from there (an EGL context of its own, beside the view's on
+the GUI thread; VTK's render and the encoder release the GIL), so the GUI thread only moves the
+progress dialog — one frame of a large scan costs seconds on a machine without a GPU. Cancel
+stops it at the next frame and removes what was written.
 """
 
 from __future__ import annotations
@@ -16,8 +19,10 @@ from PySide6 import QtCore, QtGui, QtWidgets
 import fcvr_vtk
 from fcvr_vtk.camera import from_vtk_camera
 from fcvr_vtk.errors import FcvrError
-from fcvr_vtk.export import Turntable, save_screenshot
+from fcvr_vtk.export import Turntable, check_turntable_output, save_screenshot
 from fcvr_vtk.scene import Scene
+
+from .worker import Task
 
 __all__ = ["ExportOptions", "export_screenshot", "export_turntable", "TurntableRun", "install_exports"]
 
@@ -106,15 +111,14 @@ def export_turntable(parent, volume: fcvr_vtk.Volume, scene: Scene, plotter) -> 
     if options.exec() != QtWidgets.QDialog.DialogCode.Accepted:
         return None
     try:
-        turntable = Turntable(
-            volume, scene, Path(options.path.text()), options.frames.value(), options.size_,
+        run = TurntableRun(
+            parent, volume, scene, Path(options.path.text()), options.frames.value(), options.size_,
             fps=options.fps.value(), transparent=options.transparent.isChecked(),
             view=_view_of(plotter),
         )
     except FcvrError as exc:
         QtWidgets.QMessageBox.warning(parent, "Export turntable", str(exc))
         return None
-    run = TurntableRun(parent, turntable)
     run.start()
     return run
 
@@ -128,50 +132,87 @@ class _busy:
 
 
 class TurntableRun(QtCore.QObject):
-    """Renders ``turntable`` frame by frame under a progress dialog; ``finished`` gives the
-    written files (an empty list when cancelled or failed; ``error`` holds the message)."""
+    """A :class:`~fcvr_vtk.export.Turntable` of ``scene`` (copied now) run on a worker under a
+    progress dialog. The arguments are Turntable's; what it could not write is refused here,
+    before anything starts (:class:`FcvrError`). ``finished`` gives the written files once the
+    worker is done (an empty list when cancelled — after the worker removed what it wrote — or
+    failed; ``error`` then holds the message)."""
 
     finished = QtCore.Signal(list)
 
-    def __init__(self, parent, turntable: Turntable) -> None:
+    def __init__(
+        self,
+        parent,
+        volume: fcvr_vtk.Volume,
+        scene: Scene,
+        path: Path,
+        frames: int,
+        size: tuple[int, int],
+        *,
+        fps: float = 24.0,
+        transparent: bool = False,
+        view=None,
+    ) -> None:
         super().__init__(parent)
-        self.turntable = turntable
+        path = Path(path)
+        check_turntable_output(path, frames, size, transparent, fps)
+        self.path, self.frames = path, frames
         self.error = ""
         self.written: list[Path] | None = None
-        self.progress = QtWidgets.QProgressDialog(
-            f"Rendering {turntable.path.name}…", "Cancel", 0, len(turntable), parent
-        )
+        self.done = 0
+        shown = scene.copy()  # the scene as it is now; edits made while it runs do not reach it
+
+        def work(report) -> list[Path]:
+            turntable = Turntable(
+                volume, shown, path, frames, size, fps=fps, transparent=transparent, view=view
+            )
+            self._produced = turntable.run(lambda done, total: report(done, total, "frame"))
+            return self._produced
+
+        self._produced: list[Path] = []
+        self.task = Task(work, self)
+        self.task.progress.connect(self._progress)
+        self.task.finished.connect(self._end)
+        self.task.cancelled.connect(self._cancelled)
+        self.task.failed.connect(self._failed)
+        self.progress = QtWidgets.QProgressDialog(f"Rendering {path.name}…", "Cancel", 0, frames, parent)
         self.progress.setWindowTitle("Export turntable")
         self.progress.setMinimumDuration(0)
         self.progress.setWindowModality(QtCore.Qt.WindowModality.WindowModal)
         self.progress.canceled.connect(self.cancel)
-        self._timer = QtCore.QTimer(self, interval=0)
-        self._timer.timeout.connect(self._next)
+
+    @property
+    def running(self) -> bool:
+        return self.written is None
 
     def start(self) -> None:
         self.progress.setValue(0)
-        self._timer.start()
+        self.task.start()
 
-    def _next(self) -> None:
-        tt = self.turntable
-        try:
-            tt.step()
-            self.progress.setValue(tt.done)
-            if tt.done == len(tt):
-                self._end(tt.finish())
-        except FcvrError as exc:
-            self.error = str(exc)
-            tt.cancel()
-            self._end([])
-            QtWidgets.QMessageBox.warning(self.parent(), "Export turntable", self.error)
+    def _progress(self, done: int, _total: int, _stage: str) -> None:
+        self.done = done
+        if self.running:
+            self.progress.setValue(done)
 
     def cancel(self) -> None:
-        if self.written is None:
-            self.turntable.cancel()
-            self._end([])
+        """Stop at the next frame; ``finished([])`` follows once the worker cleaned up."""
+        if self.running:
+            self.task.cancel()
+            self.progress.setLabelText(f"Cancelling {self.path.name}…")
+
+    def _cancelled(self) -> None:
+        for written in self._produced:  # cancelled after the last frame, as the files went in
+            written.unlink(missing_ok=True)
+        self._end([])
+
+    def _failed(self, message: str) -> None:
+        self.error = message
+        self._end([])
+        QtWidgets.QMessageBox.warning(self.parent(), "Export turntable", message)
 
     def _end(self, written: list[Path]) -> None:
-        self._timer.stop()
+        if not self.running:
+            return
         self.written = written
         with QtCore.QSignalBlocker(self.progress):
             self.progress.close()

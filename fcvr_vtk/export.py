@@ -13,8 +13,10 @@ of the first: the loop repeats without a doubled frame).
 A transparent background writes straight (not premultiplied) RGBA PNGs. Files appear under
 their names only when complete: a video is written to a hidden temporary file and renamed, a
 PNG sequence into a hidden temporary folder whose frames are moved out at the end; a cancelled
-or failed export leaves nothing behind. The desktop app drives :class:`Turntable` frame by
-frame (progress bar, cancel); ``fcvr render --turntable N`` runs it in a loop. No Qt here.
+or failed export leaves nothing behind. The desktop app runs :class:`Turntable` on a worker
+thread, which owns the turntable's own offscreen window (progress bar, cancel: a progress
+callback that raises stops it and removes what was written); ``fcvr render --turntable N`` runs
+it in a loop. No Qt here.
 """
 
 from __future__ import annotations
@@ -170,9 +172,13 @@ def save_screenshot(
     return path
 
 
-def check_turntable_output(path: Path, frames: int, size: tuple[int, int], transparent: bool) -> None:
+def check_turntable_output(
+    path: Path, frames: int, size: tuple[int, int], transparent: bool, fps: float = 24.0
+) -> None:
     """Refuse, before anything renders, what the turntable could not write (a one-line
     :class:`FcvrError`)."""
+    if not 0.1 <= fps <= 120:
+        raise FcvrError(f"the frame rate must be 0.1 to 120 fps, got {fps:g}")
     suffix = path.suffix.lower()
     if suffix not in OUTPUT_SUFFIXES:
         raise FcvrError(
@@ -213,9 +219,7 @@ class Turntable:
     ) -> None:
         self.path = Path(path)
         self.transparent = transparent
-        check_turntable_output(self.path, frames, size, transparent)
-        if not 0.1 <= fps <= 120:
-            raise FcvrError(f"the frame rate must be 0.1 to 120 fps, got {fps:g}")
+        check_turntable_output(self.path, frames, size, transparent, fps)
         self.fps = float(fps)
         self.images = SceneImages(volume, scene, size)
         start = view if view is not None else volume_view(self.images.scene.camera, volume)

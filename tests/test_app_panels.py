@@ -200,23 +200,53 @@ def test_console_command_changes_scene_view_and_slider(window, qtbot):
     assert window.view.renderer.GetActors().GetNumberOfItems() >= 1
 
 
-def test_turntable_export_runs_under_a_progress_dialog_and_cancels(window, qtbot, tmp_path):
+def test_turntable_export_runs_on_a_worker_under_a_progress_dialog_and_cancels(window, qtbot, tmp_path):
+    """The frames are rendered and encoded on a worker: a 10 ms timer on the GUI thread keeps
+    ticking, the GUI thread never working 100 ms (its CPU time) between two ticks (rendered
+    on the GUI thread, one frame per event-loop turn, each tick waited for a whole frame);
+    Cancel removes what was written."""
+    import time
+
+    from PySide6 import QtCore, QtWidgets
+
     from fcvr_app.export_dialogs import TurntableRun
     from fcvr_vtk.camera import from_vtk_camera
-    from fcvr_vtk.export import Turntable
 
     view = from_vtk_camera(window.view.renderer.GetActiveCamera())
-    run = TurntableRun(window, Turntable(window.volume, window.scene, tmp_path / "t.gif", 3, (48, 32), view=view))
+    run = TurntableRun(window, window.volume, window.scene, tmp_path / "t.gif", 6, (96, 64), view=view)
+    work, last = [], [time.thread_time()]
+
+    def tick() -> None:
+        work.append(time.thread_time() - last[0])
+        last[0] = time.thread_time()
+
+    timer = QtCore.QTimer(interval=10)
+    timer.timeout.connect(tick)
+    timer.start()
     with qtbot.waitSignal(run.finished, timeout=60_000) as done:
         run.start()
+    timer.stop()
     assert done.args == [[tmp_path / "t.gif"]] and (tmp_path / "t.gif").stat().st_size > 100
-    run = TurntableRun(window, Turntable(window.volume, window.scene, tmp_path / "c.png", 20, (48, 32)))
-    run.start()
-    qtbot.waitUntil(lambda: run.turntable.done >= 1, timeout=30_000)
-    from PySide6 import QtWidgets
+    assert run.done == 6 and len(work) >= 10
+    assert max(work) < 0.1, f"the GUI thread worked {max(work) * 1000:.0f} ms at a stretch"
 
-    run.progress.findChild(QtWidgets.QPushButton).click()  # the dialog's Cancel button
-    assert run.written == [] and sorted(p.name for p in tmp_path.iterdir()) == ["t.gif"]
+    run = TurntableRun(window, window.volume, window.scene, tmp_path / "c.png", 40, (96, 64))
+    run.start()
+    qtbot.waitUntil(lambda: run.done >= 1, timeout=30_000)
+    with qtbot.waitSignal(run.finished, timeout=30_000) as done:
+        run.progress.findChild(QtWidgets.QPushButton).click()  # the dialog's Cancel button
+    assert done.args == [[]] and run.written == [] and run.done < 40
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["t.gif"]
+
+
+def test_a_turntable_it_could_not_write_is_refused_before_it_starts(window, tmp_path):
+    from fcvr_app.export_dialogs import TurntableRun
+    from fcvr_vtk.errors import FcvrError
+
+    with pytest.raises(FcvrError, match="transparent background needs PNG"):
+        TurntableRun(window, window.volume, window.scene, tmp_path / "t.mp4", 4, (64, 64), transparent=True)
+    with pytest.raises(FcvrError, match="frame rate"):
+        TurntableRun(window, window.volume, window.scene, tmp_path / "t.gif", 4, (64, 64), fps=500)
 
 
 def test_screenshot_export_writes_the_chosen_size(window, qtbot, tmp_path, monkeypatch):
