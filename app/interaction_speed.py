@@ -6,10 +6,14 @@ any of them lasts the :class:`~fcvr_vtk.render.time_critical.TimeCriticalKeeper`
 ``scene.time_critical.target_fps``; :data:`STILL_DELAY_MS` after the last one ends it puts full
 quality back and draws one still frame — so a run of wheel steps stays interactive, and a still
 view is never left coarse (the interactor's own frame at the end of a drag is still a coarse
-one; the full-quality frame follows the delay).
+one; the full-quality frame follows the delay). At that moment :attr:`InteractionSpeed.on_rest`
+runs first (the window writes the camera back into the scene there); when it says it drew the
+frame, no second one is drawn.
 """
 
 from __future__ import annotations
+
+from collections.abc import Callable
 
 from PySide6 import QtCore
 
@@ -37,6 +41,9 @@ class InteractionSpeed(QtCore.QObject):
             self._style.AddObserver("EndInteractionEvent", self.end),
         ]
         self.text = ""
+        #: called when the view comes to rest, before the still frame; returns True when it
+        #: drew that frame itself (a scene change renders)
+        self.on_rest: Callable[[], bool] | None = None
 
     def begin(self, *_) -> None:
         """An interaction starts (or goes on: a wheel step within the still delay)."""
@@ -49,7 +56,8 @@ class InteractionSpeed(QtCore.QObject):
 
     def _go_still(self) -> None:
         self.keeper.stop_interaction()
-        self.view.render()
+        if not (self.on_rest is not None and self.on_rest()):
+            self.view.render()
         self._show(self.still_text())
 
     def still_text(self) -> str:

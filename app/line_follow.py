@@ -232,4 +232,6 @@ def _snapshot(camera):
             parallel_scale=float(camera.GetParallelScale()),
             parallel=bool(camera.GetParallelProjection()),
         )
-    return Camera(camera.azimuth, camera.elevation, camera.zoom, camera.parallel)
+    return Camera(
+        camera.azimuth, camera.elevation, camera.zoom, camera.parallel, camera.frame, camera.roll
+    )

@@ -28,15 +28,17 @@ ANATOMICAL_VIEWS = (
 
 
 def fitted_camera(
-    volume, scene, azimuth: float, elevation: float, parallel: bool, aspect: float = 1.0
+    volume, scene, azimuth: float, elevation: float, parallel: bool, aspect: float = 1.0,
+    roll: float = 0.0,
 ) -> SceneCamera:
-    """A zoom-1 camera looking from ``azimuth``/``elevation`` framed on the visible content, for
-    a view ``aspect`` times as wide as high (or wider)."""
+    """A zoom-1 camera looking from ``azimuth``/``elevation`` (turned by ``roll``) framed on the
+    visible content, for a view ``aspect`` times as wide as high (or wider)."""
     center, radius = content_frame(
         content_corners(volume, scene), Camera(azimuth, elevation, 1.0, parallel), aspect
     )
     return SceneCamera(
-        azimuth=azimuth, elevation=elevation, zoom=1.0, parallel=parallel, frame=(*center, radius)
+        azimuth=azimuth, elevation=elevation, zoom=1.0, parallel=parallel, frame=(*center, radius),
+        roll=roll,
     )
 
 

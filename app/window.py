@@ -13,15 +13,19 @@ made again when another one is (:meth:`MainWindow.show_volume`), after which
 
 from __future__ import annotations
 
+import dataclasses
 import threading
 from pathlib import Path
+
+import numpy as np
 
 from PySide6 import QtCore, QtGui, QtWidgets
 
 import fcvr_vtk
+from fcvr_vtk.camera import camera_of_view, from_vtk_camera, volume_view
 from fcvr_vtk.initial_scene import choose_preset, initial_scene
 from fcvr_vtk.npr.warmup import warm_up as npr_warm_up
-from fcvr_vtk.scene import Scene
+from fcvr_vtk.scene import Scene, SceneCamera
 
 from . import sessions
 from .banner import Banner
@@ -141,6 +145,7 @@ class MainWindow(QtWidgets.QMainWindow):
         # lines come from the follower (threaded, interactive while dragging), not the handle
         self.handle = fcvr_vtk.add_focus_context(self.view, volume, self.scene, follow_lines=False)
         self.speed = InteractionSpeed(self.view, self.handle, parent=self)
+        self.speed.on_rest = self.camera_to_scene
         self.lines.attach(self.handle)
         self._show_renderer_warnings()
         self.banner.set_messages("loader", volume.metadata.get("warnings", []))
@@ -185,8 +190,8 @@ class MainWindow(QtWidgets.QMainWindow):
 
     # -- the camera ---------------------------------------------------------------------
     def fit_view(self, azimuth: float | None = None, elevation: float | None = None) -> None:
-        """Look from ``azimuth``/``elevation`` (default: the scene camera's), framed on what is
-        visible, at zoom 1."""
+        """Look from ``azimuth``/``elevation`` (default: the scene camera's, which follows the
+        mouse), the head up, framed on what is visible, at zoom 1."""
         camera = self.scene.camera
         self._fit(
             camera.azimuth if azimuth is None else azimuth,
@@ -194,16 +199,36 @@ class MainWindow(QtWidgets.QMainWindow):
             camera.parallel,
         )
 
-    def set_parallel(self, on: bool) -> None:
-        """Parallel or perspective projection, re-framed for it."""
-        self._fit(self.scene.camera.azimuth, self.scene.camera.elevation, on)
+    def camera_to_scene(self) -> bool:
+        """Write the view as the mouse left it into ``scene.camera`` (so the console, a session
+        and every scene observer see it); True when it changed the scene (whose observers drew
+        the frame). Runs when an interaction ends, not per mouse event; the renderer then puts
+        its camera where the scene says, which is where it is (:func:`camera_of_view` inverts
+        the framing exactly), so nothing moves and nothing is written back again."""
+        shown = from_vtk_camera(self.view.renderer.GetActiveCamera())
+        said = volume_view(self.scene.camera, self.volume)
+        if all(
+            np.allclose(getattr(shown, f), getattr(said, f), rtol=1e-9, atol=1e-6)
+            for f in ("position", "focal_point", "view_up", "view_angle", "parallel_scale", "parallel")
+        ):
+            return False
+        self.scene.camera = SceneCamera(**dataclasses.asdict(camera_of_view(shown)))
+        return True
 
-    def _fit(self, azimuth: float, elevation: float, parallel: bool) -> None:
+    def set_parallel(self, on: bool) -> None:
+        """Parallel or perspective projection, re-framed for it (the direction and the roll
+        kept)."""
+        camera = self.scene.camera
+        self._fit(camera.azimuth, camera.elevation, on, camera.roll)
+
+    def _fit(self, azimuth: float, elevation: float, parallel: bool, roll: float = 0.0) -> None:
         # a view taller than wide needs the width fitted too; a wider one fits the height (so
         # does a view not laid out yet: the docks leave the view wider than high)
         size = self.view.size()
         aspect = min(1.0, size.width() / max(size.height(), 1)) if self.view.isVisible() else 1.0
-        self.scene.camera = fitted_camera(self.volume, self.scene, azimuth, elevation, parallel, aspect)
+        self.scene.camera = fitted_camera(
+            self.volume, self.scene, azimuth, elevation, parallel, aspect, roll
+        )
 
     # -- drag and drop -------------------------------------------------------------------
     @staticmethod

@@ -18,7 +18,8 @@ import math
 import numpy as np
 
 __all__ = [
-    "Camera", "ViewGeometry", "view_geometry", "volume_view", "to_vtk_camera", "from_vtk_camera"
+    "Camera", "ViewGeometry", "view_geometry", "volume_view", "camera_of_view", "to_vtk_camera",
+    "from_vtk_camera",
 ]
 
 VIEW_ANGLE_DEG = 30.0
@@ -42,6 +43,10 @@ class Camera:
         The sphere (centre in world mm, radius in mm) the view frames at zoom 1; empty frames
         the volume's box (:func:`volume_view`). The desktop window sets it to the visible
         content (:func:`fcvr_vtk.framing.content_frame`).
+    roll : float
+        Degrees the picture turns about the view direction (as ``vtkCamera.Roll``); 0 keeps the
+        patient's superior axis up in the picture. A mouse rotation leaves one
+        (:func:`camera_of_view`).
 
     Examples
     --------
@@ -54,9 +59,10 @@ class Camera:
     zoom: float = 1.0
     parallel: bool = False
     frame: tuple = ()
+    roll: float = 0.0
 
     def __post_init__(self) -> None:
-        for name in ("azimuth", "elevation", "zoom"):
+        for name in ("azimuth", "elevation", "zoom", "roll"):
             value = float(getattr(self, name))
             if not math.isfinite(value):
                 raise ValueError(f"camera.{name} must be finite, got {value}")
@@ -125,6 +131,7 @@ def view_geometry(camera: Camera, center: np.ndarray, radius: float) -> ViewGeom
     right /= np.linalg.norm(right)
     toward_eye = _rotate(toward_eye, right, -camera.elevation)
     up = _rotate(up, right, -camera.elevation)
+    up = _rotate(up, -toward_eye, getattr(camera, "roll", 0.0))  # about the view direction
     distance = radius / math.sin(math.radians(VIEW_ANGLE_DEG / 2))
     return ViewGeometry(
         position=center + distance * toward_eye,
@@ -133,6 +140,46 @@ def view_geometry(camera: Camera, center: np.ndarray, radius: float) -> ViewGeom
         view_angle=VIEW_ANGLE_DEG / camera.zoom,
         parallel_scale=radius / camera.zoom,
         parallel=camera.parallel,
+    )
+
+
+def camera_of_view(view: ViewGeometry, parallel_scale: bool = True) -> Camera:
+    """The :class:`Camera` whose :func:`view_geometry` is ``view`` (any view: the inverse of
+    :func:`view_geometry`), e.g. the desktop view as the mouse left it.
+
+    The frame's centre is the focal point and its radius the one that puts the eye at the
+    view's distance (a dolly moves the frame, it is no zoom); the zoom is the view angle's
+    (perspective) or the parallel scale's (parallel projection) ratio to the zoom-1 view's;
+    azimuth, elevation and roll come from the view direction and the view-up (its part
+    across the direction). Straight above or below the head the azimuth is 0 and the roll
+    holds the turn. ``parallel_scale=False`` takes the zoom from the view angle also for a
+    parallel view.
+    """
+    offset = np.asarray(view.position, float) - np.asarray(view.focal_point, float)
+    distance = float(np.linalg.norm(offset))
+    if not (np.isfinite(distance) and distance > 0):
+        raise ValueError("the view's position and focal point must be distinct finite points")
+    toward_eye = offset / distance
+    elevation = math.degrees(math.asin(min(max(toward_eye[2], -1.0), 1.0)))
+    horizontal = math.hypot(toward_eye[0], toward_eye[1])
+    azimuth = math.degrees(math.atan2(toward_eye[0], -toward_eye[1])) if horizontal > 1e-9 else 0.0
+    radius = distance * math.sin(math.radians(VIEW_ANGLE_DEG / 2))
+    center = np.asarray(view.focal_point, float)
+    upright = view_geometry(Camera(azimuth, elevation), center, radius)
+    up = np.asarray(view.view_up, float)
+    up = up - (up @ toward_eye) * toward_eye
+    if not np.linalg.norm(up) > 0:
+        raise ValueError("the view's up direction must not lie along its view direction")
+    up /= np.linalg.norm(up)
+    along = -toward_eye  # the view direction: roll turns the up vector about it
+    roll = math.degrees(math.atan2(np.cross(upright.view_up, up) @ along, upright.view_up @ up))
+    if view.parallel and parallel_scale:
+        zoom = radius / float(view.parallel_scale)
+    else:
+        zoom = VIEW_ANGLE_DEG / float(view.view_angle)
+    return Camera(
+        azimuth=azimuth, elevation=elevation, zoom=zoom, parallel=bool(view.parallel),
+        frame=(*center.tolist(), radius), roll=roll,
     )
 
 

@@ -34,7 +34,8 @@ versions are migrated step by step (:data:`_MIGRATIONS`): version 1 kept the lig
 ``focus.light_direction``, version 2 moved it to ``lighting.direction``, version 3 added the
 ``style`` section (an older scene has "No style"), version 4 ``lines.antialias`` and
 ``lines.fade``, version 5 the ``region`` (focus region) and ``clip`` (cropping box, clip planes)
-sections, version 6 the camera's ``frame`` (an older scene frames the volume's box).
+sections, version 6 the camera's ``frame`` (an older scene frames the volume's box), version 7
+the camera's ``roll`` (an older scene has 0: the head up).
 ``Scene.from_file(path)`` reads a scene file defensively (:mod:`fcvr_vtk.json_file`: a regular
 file of at most :data:`MAX_SCENE_BYTES`, UTF-8, bounded numbers and nesting); a transfer function
 holds at most :data:`MAX_POINTS` points.
@@ -83,7 +84,7 @@ __all__ = [
     "LINE_ORDERS",
 ]
 
-SCENE_VERSION = 6
+SCENE_VERSION = 7
 #: most points of one transfer function (colour, opacity, gradient opacity)
 MAX_POINTS = 4096
 #: largest scene file read (a scene with every list at MAX_POINTS fits well within it)
@@ -457,6 +458,7 @@ class SceneCamera(_Section, Camera):
     )
     parallel: bool = dataclasses.field(default=False, metadata=_check(_flag))
     frame: tuple = dataclasses.field(default=(), metadata=_check(_frame))
+    roll: float = dataclasses.field(default=0.0, metadata=_check(_number()))
 
     def __post_init__(self) -> None:  # the field checks replace Camera's
         _Section.__post_init__(self)
@@ -990,9 +992,9 @@ def _light_to_lighting(data: dict[str, Any]) -> dict[str, Any]:
 def _unchanged(data: dict[str, Any]) -> dict[str, Any]:
     """Versions 2 -> 3 (the ``style`` section was added), 3 -> 4 (``lines.antialias`` and
     ``lines.fade`` were added), 4 -> 5 (the ``region`` and ``clip`` sections were added) and
-    5 -> 6 (``camera.frame`` was added): a scene without them has their defaults ("No style";
-    anti-aliased lines, no fade; no focus region, nothing cut away; the volume's box framed), so
-    the dict is unchanged."""
+    5 -> 6 (``camera.frame`` was added) and 6 -> 7 (``camera.roll`` was added): a scene without
+    them has their defaults ("No style"; anti-aliased lines, no fade; no focus region, nothing
+    cut away; the volume's box framed; the head up), so the dict is unchanged."""
     return data
 
 
@@ -1003,6 +1005,7 @@ _MIGRATIONS: dict[int, Callable[[dict[str, Any]], dict[str, Any]]] = {
     3: _unchanged,
     4: _unchanged,
     5: _unchanged,
+    6: _unchanged,
 }
 
 

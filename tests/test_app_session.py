@@ -155,3 +155,49 @@ def test_open_refuses_bad_flags_and_sessions_in_one_line(tmp_path):
     assert r.returncode == 2 and "newer" in r.stderr and r.stderr.count("\n") == 1
     r = _fcvr("--sample", "ct-abdomen", "--screenshot", str(tmp_path / "x.jpg"), timeout=60)
     assert r.returncode == 2 and ".png" in r.stderr
+
+
+def test_a_mouse_rotation_is_written_back_to_the_scene_camera_and_a_session_keeps_it(
+    opened, qtbot, tmp_path
+):
+    """The interactor turns the vtkCamera (azimuth and elevation about the view's own axes,
+    leaving a roll); when the interaction ends ``scene.camera`` is that view, written once
+    (no write-back of the write-back) and without moving the view; a session of it opened in a
+    fresh window gives the same picture, from its scene alone."""
+    from fcvr_app import sessions
+    from fcvr_vtk.camera import from_vtk_camera, volume_view
+
+    window = opened
+    camera = window.view.renderer.GetActiveCamera()
+    style = window.view.iren.interactor.GetInteractorStyle()
+    written = []
+    window.scene.observe(lambda path: written.append(path) if path.startswith("camera") else None)
+    style.InvokeEvent("StartInteractionEvent")
+    camera.Elevation(30)
+    camera.OrthogonalizeViewUp()
+    camera.Azimuth(50)  # about the tilted view-up: the head no longer up in the picture
+    camera.Dolly(1.3)
+    style.InvokeEvent("InteractionEvent")
+    style.InvokeEvent("EndInteractionEvent")
+    moved = from_vtk_camera(camera)
+    qtbot.waitUntil(lambda: bool(written), timeout=5_000)
+    qtbot.wait(400)  # a second write (a loop) would come within the still delay
+    assert written == ["camera"]
+    said = volume_view(window.scene.camera, window.volume)
+    np.testing.assert_allclose(said.position, moved.position, atol=1e-6)
+    np.testing.assert_allclose(said.view_up, moved.view_up, atol=1e-9)
+    np.testing.assert_allclose(from_vtk_camera(camera).position, moved.position, atol=1e-6)
+    assert abs(window.scene.camera.roll) > 1 and window.panel("Python console").namespace["scene"] is window.scene
+    before = _frame(window)
+    path = tmp_path / "turned.fcvr.json"
+    assert sessions.save(window, path)
+    data = json.loads(path.read_text())
+    data["view"] = None  # the scene's camera alone restores the view
+    path.write_text(json.dumps(data))
+
+    other = shown_window(qtbot, size=(1000, 700))
+    sessions.open_session(other, path)
+    qtbot.waitUntil(lambda: other.source is not None and not other.opener.busy, timeout=20_000)
+    after = _frame(other)
+    assert after.shape == before.shape
+    assert np.abs(after - before).mean() < 1.0, "the session did not restore the turned view"
