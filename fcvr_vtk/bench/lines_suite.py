@@ -333,7 +333,7 @@ def _reference(data) -> Table:
         t0 = time.perf_counter()
         ours = ex.extract(camera)
         ours_s = time.perf_counter() - t0
-        field = smoothed(volume, min(volume.spacing))
+        field = smoothed(volume, ex.surface.sigma)
         t0 = time.perf_counter()
         ref = _soup(
             reference_lines(
@@ -360,7 +360,8 @@ def _reference(data) -> Table:
             "The reference (bench/lines_reference.py) loops in Python over every crossed cell, "
             "splits it into 6 tetrahedra and interpolates n·v and κ_r per triangle (no shared "
             "code). `ref found`: share of the reference's length within one voxel of our lines; "
-            "`ours in ref`: the converse. Same derivative scale and thresholds for both."
+            "`ours in ref`: the converse. Same derivative scale (the default, from the noise "
+            "level) and thresholds for both."
         ),
     )
 

@@ -75,7 +75,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
         "--sigma",
         type=number(lo=0.0),
         metavar="MM",
-        help="scale of the derivatives in mm (default: the finest spacing; 0: none)",
+        help="scale of the derivatives in mm (default: from the scan's noise level; 0: none)",
     )
     p.add_argument(
         "--threads",

@@ -33,7 +33,15 @@ import numpy as np
 from ..jit import inline, kernel
 from .mesh import counting_order
 
-__all__ = ["SYM", "SLAB", "TRUNCATE", "world_matrix", "gaussian_weights", "vertex_geometry"]
+__all__ = [
+    "SYM",
+    "SLAB",
+    "TRUNCATE",
+    "world_matrix",
+    "gaussian_weights",
+    "vertex_edges",
+    "vertex_geometry",
+]
 
 #: order of the 6 stored components of a symmetric 3x3 tensor
 SYM = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
@@ -250,9 +258,21 @@ def _box(ids, a, b):
     return lo, hi
 
 
-def vertex_geometry(array, spacing, direction, pts, sigma: float, min_gradient: float, run):
+def vertex_edges(pts: np.ndarray, dims) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The grid edge of each vertex ``pts`` (index coordinates): voxels a, b (N, 3) (i, j, k)
+    and the fraction t (N,) from a to b (see :func:`grid_edges`)."""
+    n = len(pts)
+    a = np.empty((n, 3), np.int64)
+    b = np.empty((n, 3), np.int64)
+    t = np.empty(n, np.float64)
+    grid_edges(pts, a, b, t, np.asarray(dims, np.int64))
+    return a, b, t
+
+
+def vertex_geometry(array, spacing, direction, edges, sigma: float, min_gradient: float, run):
     """Normals (N, 3), geometry tensors (N, 6), κ1, κ2, |∇f| (float32) and validity (bool) at
-    the vertices ``pts`` (index coordinates on grid edges) of a volume ``array`` (z, y, x).
+    the vertices on the grid ``edges`` (a, b, t of :func:`vertex_edges`) of a volume ``array``
+    (z, y, x).
 
     ``sigma`` is the derivative scale in mm (0: raw central differences); ``run(fn, items)``
     maps ``fn`` over the slabs (the caller's thread pool). Non-finite voxels within a stencil's
@@ -260,11 +280,8 @@ def vertex_geometry(array, spacing, direction, pts, sigma: float, min_gradient: 
     """
     nz, ny, nx = array.shape
     dims = np.array([nx, ny, nz], np.int64)
-    n = len(pts)
-    a = np.empty((n, 3), np.int64)
-    b = np.empty((n, 3), np.int64)
-    t = np.empty(n, np.float64)
-    grid_edges(pts, a, b, t, dims)
+    a, b, t = edges
+    n = len(t)
     weights = [gaussian_weights(sigma / s if sigma > 0 else 0.0) for s in spacing]
     reach = np.array([(len(w) - 1) // 2 for w in weights], np.int64)
     count = -(-nz // SLAB)

@@ -105,8 +105,10 @@ class LineExtractor:
         Worker threads (default: every CPU). The output does not depend on it.
     sigma : float, optional
         Scale (mm) at which derivatives are measured: the standard deviation of a Gaussian
-        applied before differencing (default: the finest voxel spacing; 0: none). Curvature of
-        raw scans is mostly noise; see :func:`~fcvr_vtk.lines.surface.smoothed`.
+        applied before differencing (default: chosen from the scan's noise level relative to
+        the isovalue's contrast, from one voxel of the finest spacing for a noise-free shape to
+        2.5; see :mod:`fcvr_vtk.lines.noise`; 0: none). Curvature of raw scans is mostly noise;
+        ``extractor.surface.sigma`` is the scale used.
     spacing : sequence of 3 floats, optional
         Voxel size in mm when ``volume`` is a numpy array.
 

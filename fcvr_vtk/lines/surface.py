@@ -28,6 +28,7 @@ from ..errors import FcvrError
 from ..volume import Volume
 from . import derivatives as d
 from . import mesh
+from .noise import NoiseScale, noise_scale
 from .parallel import map_ordered
 from .tiles import TILE, Tiles, vertex_owners
 
@@ -91,6 +92,10 @@ class IsoSurface:
         object changes nothing; 1 for an empty surface).
     gradient_median : float
         Median |∇f| over the vertices: the unit of the contour strength.
+    sigma : float
+        The derivative scale (mm) the geometry was measured at.
+    noise : NoiseScale or None
+        What the default σ was chosen from (:mod:`.noise`); None when the caller gave σ.
     seconds : float
         Time this stage took.
     empty_reason : str
@@ -127,6 +132,8 @@ class IsoSurface:
     suggestive_tile_start: np.ndarray
     feature_size: float
     gradient_median: float
+    sigma: float = 0.0
+    noise: NoiseScale | None = None
     seconds: float = 0.0
     empty_reason: str = ""
 
@@ -191,8 +198,9 @@ def _check(volume: Volume, iso: float) -> str:
     return ""
 
 
-def _mesh(volume: Volume, iso: float, threads: int) -> tuple[np.ndarray, np.ndarray]:
-    """Flying-edges isosurface in index coordinates: points (N, 3) float32, faces (F, 3) int32.
+def _mesh(array: np.ndarray, iso: float, threads: int) -> tuple[np.ndarray, np.ndarray]:
+    """Flying-edges isosurface of ``array`` (z, y, x; finite) in index coordinates: points
+    (N, 3) float32, faces (F, 3) int32.
 
     The filter runs on an index-space copy of the geometry (unit spacing, no direction) so that
     each vertex's grid edge can be read off its coordinates. Non-finite voxels are set below the
@@ -204,9 +212,8 @@ def _mesh(volume: Volume, iso: float, threads: int) -> tuple[np.ndarray, np.ndar
     from vtkmodules.vtkCommonDataModel import vtkImageData
     from vtkmodules.vtkFiltersCore import vtkFlyingEdges3D
 
-    array = volume.finite_array()
     image = vtkImageData()
-    image.SetDimensions(*volume.dimensions)
+    image.SetDimensions(*array.shape[::-1])
     image.GetPointData().SetScalars(numpy_support.numpy_to_vtk(array.reshape(-1), deep=False))
     vtkSMPTools.SetBackend("STDThread")
     vtkSMPTools.Initialize(threads)
@@ -250,8 +257,8 @@ def build_surface(
     """Run the view-independent stage for ``volume`` at ``iso`` with ``threads`` threads.
 
     The isosurface is that of the data itself (the one the renderer shows); its derivatives are
-    measured at scale ``sigma`` mm (see :mod:`.derivatives`; default: the finest voxel spacing,
-    0: raw central differences).
+    measured at scale ``sigma`` mm (see :mod:`.derivatives`; default: chosen from the scan's
+    noise level, :mod:`.noise`; 0: raw central differences).
 
     Raises :class:`FcvrError` for a volume thinner than 3 samples or a non-finite isovalue;
     returns an empty surface (with ``empty_reason``) when the isovalue is outside the data, on a
@@ -267,16 +274,24 @@ def build_surface(
     reason = _check(volume, iso)
     if reason:
         return IsoSurface.empty(reason)
-    pts, faces = _mesh(volume, iso, threads)
+    finite = volume.finite_array()
+    pts, faces = _mesh(finite, iso, threads)
     if len(faces) == 0:
         return IsoSurface.empty(f"the volume has no isosurface at {iso:g}")
     lo, hi = volume.value_range
     min_gradient = 1e-6 * (hi - lo) / max(volume.spacing)
-    sigma = min(volume.spacing) if sigma is None else float(sigma)
+    grid_edges = d.vertex_edges(pts, volume.dimensions)
+    noise = None
+    if sigma is None:
+        noise = noise_scale(finite, volume.spacing, grid_edges[0], grid_edges[1])
+        sigma = noise.sigma
+    del finite
+    sigma = float(sigma)
     normals, shape, k1, k2, gmag, valid = d.vertex_geometry(
-        volume.array, volume.spacing, volume.direction, pts, sigma, min_gradient,
+        volume.array, volume.spacing, volume.direction, grid_edges, sigma, min_gradient,
         lambda fn, items: map_ordered(fn, items, threads),
     )
+    del grid_edges
     faces = mesh.valid_faces(faces, valid)
     if len(faces) == 0:
         return IsoSurface.empty(f"the isosurface at {iso:g} has no defined normal")
@@ -342,5 +357,7 @@ def build_surface(
         suggestive_tile_start=np.searchsorted(sfaces, tiles.start),
         feature_size=feature,
         gradient_median=gmed,
+        sigma=sigma,
+        noise=noise,
         seconds=time.perf_counter() - t0,
     )
