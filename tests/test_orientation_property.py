@@ -66,7 +66,10 @@ def _scene() -> Scene:
 def _look(volume: Volume):
     """What the test compares: the render (image and focus depth) and the contour lines."""
     scene = _scene()
-    return render_image(volume, scene, SIZE), extract_lines(volume, 0.0, scene.camera, "contours")
+    # σ fixed at the reference's voxel: the default, chosen from the data (lines.noise), reads
+    # the small spheres' high-order structure differently at the oblique grids' sample positions
+    lines = extract_lines(volume, 0.0, scene.camera, "contours", sigma=VOXEL)
+    return render_image(volume, scene, SIZE), lines
 
 
 @pytest.fixture(scope="module")

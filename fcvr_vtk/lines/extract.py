@@ -428,6 +428,7 @@ def extract_lines(
     threads: int | None = None,
     *,
     spacing: Sequence[float] | None = None,
+    sigma: float | None = None,
     clip: Clip | None = None,
     region: Region | None = None,
     aspect: float = 1.0,
@@ -454,6 +455,8 @@ def extract_lines(
         Worker threads (default every CPU).
     spacing : sequence of 3 floats, optional
         Voxel size in mm when ``volume`` is a numpy array.
+    sigma : float, optional
+        Derivative scale (mm; default: from the noise level, see :class:`LineExtractor`).
     clip, region : scene.clip (Clip), scene.region (Region), optional
         Cut the lines as they cut the volume (:func:`fcvr_vtk.region.cut_lines`): no line where
         the clip cuts away or outside the focus region.
@@ -482,7 +485,7 @@ def extract_lines(
     unknown = set(thresholds) - {"min_angle_deg", "min_strength", "min_length"}
     if unknown:
         raise FcvrError(f"unknown threshold {', '.join(sorted(unknown))}")
-    extractor = LineExtractor(volume, iso, threads, spacing=spacing)
+    extractor = LineExtractor(volume, iso, threads, sigma, spacing=spacing)
     lines = extractor.extract(camera, kinds, mode, **thresholds)
     if clip is None and region is None:
         return lines
