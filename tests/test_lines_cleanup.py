@@ -1,70 +1,56 @@
-"""Suggestive-contour clean-up: the default minimum polyline length drops the short loops real
-scans are full of and keeps the lines of a smooth shape."""
+"""Suggestive-contour clean-up: the defaults (σ from the noise level, a minimum polyline length)
+drop the short loops real scans are full of and keep the lines of a smooth shape. "Before" is the
+old default: derivatives at one voxel and every polyline (fcvr_vtk.bench.lines_cleanup)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-from lines_fixtures import torus_distance
+from lines_fixtures import torus_distance, total_length
 
-from fcvr_vtk.camera import Camera, volume_view
+from fcvr_vtk.bench.lines_cleanup import SHORT_PX, before_after, screen_lengths
+from fcvr_vtk.camera import Camera
 from fcvr_vtk.lines import SUGGESTIVE, LineExtractor
 
-#: the window size at which "shorter than 3 pixels" is judged
-VIEW_PX = 512
 CAMERAS = [Camera(azimuth=30, elevation=20), Camera(azimuth=45, elevation=35)]
 
 
-def polyline_points(poly, kind=SUGGESTIVE) -> list[np.ndarray]:
-    off = np.asarray(poly.GetLines().GetOffsetsArray())
-    conn = np.asarray(poly.GetLines().GetConnectivityArray())
-    pts, kinds = np.asarray(poly.points, float), np.asarray(poly.cell_data["kind"])
-    return [pts[conn[a:b]] for a, b, k in zip(off[:-1], off[1:], kinds) if k == kind]
+@pytest.fixture(scope="module")
+def embedded_ct():
+    """The embedded abdomen CT (resources/, so on every CI machine) at the bone isovalue."""
+    from fcvr_vtk.io import load
+    from fcvr_vtk.samples import sample_path
 
-
-def screen_lengths(poly, volume, camera) -> np.ndarray:
-    """Projected length (pixels of a VIEW_PX² window) of each suggestive polyline: an
-    independent pinhole projection of the view the renderer frames."""
-    view = volume_view(camera, volume)
-    forward = view.direction
-    up = view.view_up - np.dot(view.view_up, forward) * forward
-    up /= np.linalg.norm(up)
-    right = np.cross(forward, up)
-    half = np.tan(np.radians(view.view_angle) / 2)
-    out = []
-    for p in polyline_points(poly):
-        rel = p - view.position
-        depth = rel @ forward
-        xy = np.stack([rel @ right, rel @ up], axis=1) / (depth[:, None] * half)
-        px = xy * VIEW_PX / 2
-        out.append(np.linalg.norm(np.diff(px, axis=0), axis=1).sum())
-    return np.asarray(out)
-
-
-def world_length(poly) -> float:
-    return sum(np.linalg.norm(np.diff(p, axis=0), axis=1).sum() for p in polyline_points(poly))
+    return load(sample_path("ct-abdomen"))
 
 
 @pytest.mark.parametrize("camera", CAMERAS)
 def test_the_default_keeps_the_torus_suggestive_contours(camera):
-    ex = LineExtractor(torus_distance(64), 0.0)
-    everything = world_length(ex.extract(camera, min_length=0))
+    before, after, _, _ = before_after(torus_distance(64), 0.0, camera)
+    everything = total_length(before, SUGGESTIVE)
     assert everything > 10
-    assert world_length(ex.extract(camera)) >= 0.9 * everything
+    assert total_length(after, SUGGESTIVE) >= 0.9 * everything
 
 
 @pytest.mark.parametrize("camera", CAMERAS)
-def test_the_default_removes_most_short_loops_on_a_real_ct(shared_data, camera):
-    from fcvr_vtk.io import load
-
-    volume = load(shared_data / "ct-head-64-dicom")
-    ex = LineExtractor(volume, 500.0)
-    raw = screen_lengths(ex.extract(camera, min_length=0), volume, camera)
-    cleaned = screen_lengths(ex.extract(camera), volume, camera)
-    short_before, short_after = (raw < 3).sum(), (cleaned < 3).sum()
+def test_the_default_removes_most_short_loops_on_a_real_ct(embedded_ct, camera):
+    """At least 80 % of the suggestive polylines shorter than 3 pixels (512² view) go."""
+    before, after, sigma_before, sigma_after = before_after(embedded_ct, 220.0, camera)
+    assert sigma_after > sigma_before  # the noise-level rule widened σ on the real scan
+    raw = screen_lengths(before, embedded_ct, camera)
+    cleaned = screen_lengths(after, embedded_ct, camera)
+    short_before, short_after = (raw < SHORT_PX).sum(), (cleaned < SHORT_PX).sum()
     assert short_before > 20 and short_after <= 0.2 * short_before
-    # what is kept is a subset: clean-up never moves or adds a line
-    assert len(cleaned) < len(raw) and np.isin(np.round(cleaned, 6), np.round(raw, 6)).all()
+
+
+def test_the_minimum_length_only_removes_lines(embedded_ct):
+    """At one σ, the minimum length keeps a subset of the polylines: it never moves or adds one."""
+    ex = LineExtractor(embedded_ct, 220.0)
+    camera = CAMERAS[0]
+    every = screen_lengths(ex.extract(camera, min_length=0), embedded_ct, camera)
+    kept = screen_lengths(ex.extract(camera), embedded_ct, camera)
+    assert len(kept) < len(every) and np.isin(np.round(kept, 6), np.round(every, 6)).all()
+    assert kept.min() >= SHORT_PX
 
 
 def test_a_negative_minimum_length_is_a_clear_error():

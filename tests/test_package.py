@@ -54,20 +54,24 @@ def test_samples_listed_with_licences():
 
 
 def test_bench_report_round_trip(tmp_path):
-    from fcvr_vtk.bench import Plot, Series, SuiteResult, Table
+    from fcvr_vtk.bench import Image, Plot, Series, SuiteResult, Table
     from fcvr_vtk.bench.report import regenerate, write
 
+    png = b"\x89PNG\r\n\x1a\n" + bytes(2000)
     result = SuiteResult(
         suite="load",
         summary="s",
         tables=[Table("t", ["a", "b"], [{"a": 1, "b": 0.5}])],
         plots=[Plot("p", "T", "x", "y", [Series("s", [1, 2], [3, 4])])],
+        images=[Image("picture", "before and after", png)],
         machine={"cpu_count": 2},
     )
     md = write(result, tmp_path)
     text = md.read_text()
     assert "| 1 | 0.5 |" in text and "benchmarks/load_p.png" in text
     assert (tmp_path / "benchmarks" / "load_p.png").stat().st_size > 1000
+    assert "![before and after](benchmarks/load_picture.png)" in text
+    assert (tmp_path / "benchmarks" / "load_picture.png").read_bytes() == png
     assert json.loads((tmp_path / "benchmarks" / "load.json").read_text())["suite"] == "load"
     assert regenerate(tmp_path).read_text() == text
 

@@ -7,7 +7,7 @@ plots are regenerated from every JSON file present, so running one suite keeps t
 
 from __future__ import annotations
 
-from .result import Plot, Series, SuiteResult, Table
+from .result import Image, Plot, Series, SuiteResult, Table
 
 #: suite name -> module (relative to this package) that defines ``run(quick)``
 SUITES: dict[str, str] = {
@@ -20,4 +20,4 @@ SUITES: dict[str, str] = {
     "npr": "npr_suite",
 }
 
-__all__ = ["SUITES", "Plot", "Series", "SuiteResult", "Table"]
+__all__ = ["SUITES", "Image", "Plot", "Series", "SuiteResult", "Table"]

@@ -8,6 +8,8 @@
 - thread scaling 1 → 2 threads of both stages;
 - interactive against full mode along a camera path: time against missed length (the share of
   full-mode line length farther than one voxel from every interactive-mode line);
+- the suggestive-contour clean-up (:mod:`.lines_cleanup`): before/after on the torus, the
+  embedded abdomen CT and the full-size chest CT, with a picture;
 - the app's extractor against a per-cell Python reference (:mod:`.lines_reference`): speed ratio
   and agreement (share of each one's length within one voxel of the other's lines).
 """
@@ -24,15 +26,16 @@ import numpy as np
 from ..camera import Camera, volume_view
 from ..lines import CONTOUR, KINDS, SUGGESTIVE, LineExtractor
 from ..lines.compare import missed_fraction
-from ..lines.extract import MIN_ANGLE_DEG, MIN_STRENGTH, _polydata, tiles_of
+from ..lines.extract import MIN_ANGLE_DEG, MIN_LENGTH_VOXELS, MIN_STRENGTH, _polydata, tiles_of
 from ..lines.warmup import warm_up
 from ..lines.tiles import RING_DEG, TILE
 from ..lines.view import eye_of
 from ..volume import Volume
 from .lines_reference import reference_lines, smoothed
+from .lines_cleanup import SHORT_PX, VIEW_PX, cleanup
 from .lines_process import compile_seconds, peak_memory
 from .load_suite import shared_data
-from .result import Plot, Series, SuiteResult, Table
+from .result import Image, Plot, Series, SuiteResult, Table
 
 #: (name, file under ../shared/data, isovalue; None: the opening scene's)
 SHARED = (
@@ -112,6 +115,7 @@ def _stages(data) -> Table:
             "dims": "×".join(map(str, volume.dimensions)),
             "iso": iso,
             "faces": len(surface.faces),
+            "σ mm": surface.sigma,
             "view-indep. s": surface.seconds,
             "iso → first lines s": first_lines_s,
             "contours ms": _view_ms(ex, ("contours",))[0],
@@ -140,7 +144,8 @@ def _stages(data) -> Table:
             f"the full-size CT, and an isovalue change to the first lines ≤ {GOAL_FIRST_LINES_S:g} s "
             "(iso → first lines: the view-independent stage and the first full-mode view, as the "
             "window runs them on its workers, frame not included); "
-            f"peak memory ≤ {GOAL_MEMORY}. Faces visited: the faces of the "
+            f"peak memory ≤ {GOAL_MEMORY}. σ: the derivative scale chosen from the noise level "
+            "(fcvr_vtk.lines.noise). Faces visited: the faces of the "
             "tiles the face-cluster hierarchy (normal cones of blocks, then of their tiles) "
             "cannot rule out, per kind, as a share of all faces. Peak MB: the peak resident "
             "memory of both stages and one view in a fresh process (VmHWM), beyond the loaded "
@@ -400,5 +405,30 @@ def run(quick: bool = False) -> SuiteResult:
         f" {load_after[0]:.1f} at the end, on {os.cpu_count()} CPUs; the run took "
         f"{(time.perf_counter() - started) / 60:.1f} min"
     )
-    tables = [stages, scaling, compile_table, interactive, reference]
-    return SuiteResult("lines", summary, tables, [plot])
+    cleanup_table, images = _cleanup(data)
+    tables = [stages, scaling, compile_table, interactive, reference, cleanup_table]
+    return SuiteResult("lines", summary, tables, [plot], images)
+
+
+def _cleanup(data) -> tuple[Table, list[Image]]:
+    from ..io import load
+    from ..samples import sample_path
+
+    scans = [("torus 64³", torus_volume(64, 18.0, 8.0), 0.0, True)]
+    scans.append(("ct-abdomen (embedded)", load(sample_path("ct-abdomen")), 220.0, False))
+    scans += [(name, volume, iso, False) for name, volume, iso, _ in data if name == FULL_CT]
+    rows, images = cleanup(scans)
+    table = Table.of_rows(
+        "Suggestive-contour clean-up",
+        rows,
+        note=(
+            "Before: derivatives at one voxel of the finest spacing (the old default), every "
+            "polyline; after: the defaults (σ from the noise level, suggestive polylines shorter "
+            f"than {MIN_LENGTH_VOXELS:g} voxels dropped). One full-mode view (azimuth 30°, "
+            f"elevation 20°), lengths in pixels of a {VIEW_PX}² window. Goal (issue 12): keep "
+            f"≥ 90 % of the suggestive length on the torus and remove ≥ 80 % of the polylines "
+            f"shorter than {SHORT_PX:g} px on a real CT (tests/test_lines_cleanup.py asserts "
+            "both on the torus and the embedded CT)."
+        ),
+    )
+    return table, images

@@ -67,6 +67,9 @@ def _markdown(result: SuiteResult, plot_files: list[str]) -> str:
         lines.append("")
     for f in plot_files:
         lines += [f"![{f}](benchmarks/{f})", ""]
+    for image in result.images:
+        lines += [f"![{image.caption}](benchmarks/{result.suite}_{image.name}.png)", ""]
+        lines += [f"*{image.caption}*", ""]
     return "\n".join(lines)
 
 
@@ -101,6 +104,8 @@ def write(result: SuiteResult, root: Path) -> Path:
     (out / f"{result.suite}.json").write_text(json.dumps(result.to_dict(), indent=1) + "\n")
     for plot in result.plots:
         _draw(plot, out / f"{result.suite}_{plot.name}.png")
+    for image in result.images:
+        (out / f"{result.suite}_{image.name}.png").write_bytes(image.png)
     return regenerate(root)
 
 

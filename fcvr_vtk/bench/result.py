@@ -43,17 +43,30 @@ class Plot:
 
 
 @dataclasses.dataclass
+class Image:
+    """A picture the suite drew itself, written to ``benchmarks/<suite>_<name>.png``; the JSON
+    keeps its name and caption only (the PNG is not regenerated from it)."""
+
+    name: str
+    caption: str
+    png: bytes = dataclasses.field(default=b"", repr=False)
+
+
+@dataclasses.dataclass
 class SuiteResult:
     suite: str
     summary: str
     tables: list[Table]
     plots: list[Plot] = dataclasses.field(default_factory=list)
+    images: list[Image] = dataclasses.field(default_factory=list)
     machine: dict[str, Any] = dataclasses.field(default_factory=dict)
     quick: bool = False
     date: str = ""
 
     def to_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
+        d = dataclasses.asdict(self)
+        d["images"] = [{"name": i.name, "caption": i.caption} for i in self.images]
+        return d
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> SuiteResult:
@@ -66,6 +79,7 @@ class SuiteResult:
             summary=d.get("summary", ""),
             tables=tables,
             plots=plots,
+            images=[Image(**i) for i in d.get("images", [])],
             machine=d.get("machine", {}),
             quick=d.get("quick", False),
             date=d.get("date", ""),
