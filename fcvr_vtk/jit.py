@@ -13,7 +13,10 @@ Pitfalls:
   scheduling. The image filters' per-pixel kernels (:func:`parallel_kernel`) run their rows with
   ``prange``; each row's result is independent of the schedule, so they are deterministic too.
 - LLVM does not inline a helper of a helper across numba's compilation units (such a call then
-  costs ~100 ns): small helpers are :func:`inline`, which numba inlines itself.
+  costs ~100 ns): small helpers are :func:`inline`, which numba inlines itself. But an inlined
+  helper that takes arrays and sits inside a branch of a hot loop (or holds one) can make that
+  loop 5–10× slower (measured on the line kernels): keep such branches outside the loop, or
+  spell the array writes out in the loop, and time the kernel after every change.
 - OpenMP's workers spin while they wait by default; on a machine shared with other work that
   spinning takes the cores the other workers need (measured: Kuwahara at 256² 180 ms spinning,
   25 ms passive, on a loaded 2-core machine), so the wait policy is passive unless the user set

@@ -29,8 +29,8 @@ import numpy as np
 
 from ..jit import inline, kernel
 
-__all__ = ["CONTOUR", "SUGGESTIVE", "W2_MIN", "vertex_values", "face_segments", "number",
-           "contour_nodes", "suggestive_nodes", "kept"]
+__all__ = ["CONTOUR", "SUGGESTIVE", "W2_MIN", "FACING", "NEAR", "RADIAL", "vertex_values",
+           "face_segments", "number", "node_segments", "contour_nodes", "suggestive_nodes", "kept"]
 
 CONTOUR, SUGGESTIVE = 0, 1
 #: |w|² below which the view is along the normal and the radial direction is undefined
@@ -106,83 +106,93 @@ def radial(points, normals, shape, k1, k2, v, e, sp):
     return _radial_at(x, y, z, nx, ny, nz, nd, shape, k1, k2, v)
 
 
+#: bits of the per-vertex flags of a view: n·v ≥ 0, n·v ≥ the near bound, κ_r ≥ 0
+FACING, NEAR, RADIAL = 1, 2, 4
+
+
 @inline
-def _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, positive, near, values):
-    """The sign of n·v at vertex ``v``, whether n·v ≥ ``near_min`` and κ_r (float32): one
-    pass over the vertex's data."""
+def _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, flags, values):
+    """The flags of vertex ``v`` (sign of n·v, n·v ≥ ``near_min``, sign of κ_r) and κ_r
+    (float32): one pass over the vertex's data."""
     x, y, z = toward_eye(points, v, e, sp)
     nx, ny, nz = normals[v, 0], normals[v, 1], normals[v, 2]
     nd = nx * x + ny * y + nz * z
-    positive[v] = nd >= 0
-    near[v] = nd / math.sqrt(x * x + y * y + z * z) >= near_min
-    values[v] = np.float32(_radial_at(x, y, z, nx, ny, nz, nd, shape, k1, k2, v))
-
-
-@inline
-def _emit(face_edges, f, code, i, start, end, face):
-    """Segment ``i``: the one crossing face ``f`` whose vertex signs make ``code`` (1–6)."""
-    start[i] = face_edges[f, _LEAVE[code]]
-    end[i] = face_edges[f, _ENTER[code]]
-    face[i] = f
+    near = nd / math.sqrt(x * x + y * y + z * z) >= near_min
+    kr = np.float32(_radial_at(x, y, z, nx, ny, nz, nd, shape, k1, k2, v))
+    values[v] = kr
+    flags[v] = (nd >= 0) * FACING | near * NEAR | (kr >= 0) * RADIAL
 
 
 @kernel
 def vertex_values(tiles, visited, own_start, foreign_start, foreign, foreign_owner, points,
-                  normals, shape, k1, k2, e, sp, near_min, with_radial, positive, near, values):
+                  normals, shape, k1, k2, e, sp, near_min, with_radial, flags, values):
     """The per-vertex values of a view at every vertex of ``tiles``, each once: the tile's own
     run of vertices, then those of its foreign vertices whose owner tile is not ``visited`` (a
-    visited owner evaluates them itself). The sign of n·v, and ``with_radial`` also the near
-    test and κ_r (:func:`_evaluate`). Two threads may write the same foreign vertex, with the
-    same value; faces read the values only after every thread is done (:func:`face_segments`),
-    so the result does not depend on the threads."""
+    visited owner evaluates them itself). The sign of n·v (``flags``), and ``with_radial`` all
+    the flags and κ_r (:func:`_evaluate`). Two threads may write the same foreign vertex, with
+    the same value; faces read the values only after every thread is done
+    (:func:`face_segments`), so the result does not depend on the threads."""
     for q in range(len(tiles)):
         t = tiles[q]
-        # the branch outside the loops: inside, it makes the loop ~5× slower (measured)
+        # the branch outside the loops: around the inlined _evaluate, inside them, it made the
+        # loop ~5× slower (measured; jit.py, pitfalls)
         if with_radial:
             for v in range(own_start[t], own_start[t + 1]):
-                _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, positive, near,
-                          values)
+                _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, flags, values)
             for i in range(foreign_start[t], foreign_start[t + 1]):
                 if not visited[foreign_owner[i]]:
-                    _evaluate(points, normals, shape, k1, k2, foreign[i], e, sp, near_min,
-                              positive, near, values)
+                    _evaluate(points, normals, shape, k1, k2, foreign[i], e, sp, near_min, flags,
+                              values)
         else:
             for v in range(own_start[t], own_start[t + 1]):
-                positive[v] = facing_sign(points, normals, v, e, sp) >= 0
+                flags[v] = facing_sign(points, normals, v, e, sp) >= 0
             for i in range(foreign_start[t], foreign_start[t + 1]):
                 if not visited[foreign_owner[i]]:
                     v = foreign[i]
-                    positive[v] = facing_sign(points, normals, v, e, sp) >= 0
+                    flags[v] = facing_sign(points, normals, v, e, sp) >= 0
+
+
+@inline
+def _code(fa, fb, fc, bit):
+    """Sign pattern (1 bit per vertex) of the flag ``bit`` at a face's three vertices."""
+    return (fa & bit != 0) | ((fb & bit != 0) << 1) | ((fc & bit != 0) << 2)
 
 
 @kernel
-def face_segments(tiles, contour_on, suggestive_on, tile_start, candidate_start, candidates,
-                  faces, face_edges, positive, near, values, c_start, c_end, c_face, s_start,
-                  s_end, s_face):
+def face_segments(tiles, contour_on, suggestive_on, tile_start, candidate, faces, face_edges,
+                  points, flags, values, c_start, c_end, c_face, s_start, s_end, s_face,
+                  s_gradient):
     """Oriented segments of n·v = 0 on the faces of the ``tiles`` that are ``contour_on``, and
-    of κ_r = 0 on the candidate faces (``candidates``, per tile ``candidate_start``) of those
-    that are ``suggestive_on`` and have a vertex with n·v ≥ the near bound (the cheap
-    front-facing pre-test; the exact test is at the crossing points), from the values of
-    :func:`vertex_values`. Writes the start and end edges and the face of each segment; returns
-    how many of each kind."""
+    of κ_r = 0 on the ``candidate`` faces of those that are ``suggestive_on`` and have a vertex
+    with n·v ≥ the near bound (the cheap front-facing pre-test; the exact test is at the
+    crossing points), from the flags of :func:`vertex_values`, in one pass over the faces.
+    Writes the start and end edges and the face of each segment, and of each suggestive one its
+    triangle's A ∇κ_r and A (:func:`_face_gradient`); returns how many of each kind."""
     nc = ns = 0
+    # the writes are spelled out: an inlined helper taking arrays, inside a branch, made this
+    # loop ~10× slower (measured; jit.py, pitfalls)
     for q in range(len(tiles)):
         t = tiles[q]
-        if contour_on[t]:
-            for f in range(tile_start[t], tile_start[t + 1]):
-                a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
-                code = positive[a] | (positive[b] << 1) | (positive[c] << 2)
-                if code != 0 and code != 7:
-                    _emit(face_edges, f, code, nc, c_start, c_end, c_face)
-                    nc += 1
-        if suggestive_on[t]:
-            for p in range(candidate_start[t], candidate_start[t + 1]):
-                f = candidates[p]
-                a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
-                code = (values[a] >= 0) | ((values[b] >= 0) << 1) | ((values[c] >= 0) << 2)
-                if code != 0 and code != 7 and (near[a] or near[b] or near[c]):
-                    _emit(face_edges, f, code, ns, s_start, s_end, s_face)
-                    ns += 1
+        contour, suggestive = contour_on[t], suggestive_on[t]
+        for f in range(tile_start[t], tile_start[t + 1]):
+            fa, fb, fc = flags[faces[f, 0]], flags[faces[f, 1]], flags[faces[f, 2]]
+            code = _code(fa, fb, fc, FACING)
+            if contour and code != 0 and code != 7:
+                c_start[nc] = face_edges[f, _LEAVE[code]]
+                c_end[nc] = face_edges[f, _ENTER[code]]
+                c_face[nc] = f
+                nc += 1
+            code = _code(fa, fb, fc, RADIAL)
+            if (suggestive and code != 0 and code != 7 and (fa | fb | fc) & NEAR
+                    and candidate[f]):
+                s_start[ns] = face_edges[f, _LEAVE[code]]
+                s_end[ns] = face_edges[f, _ENTER[code]]
+                s_face[ns] = f
+                gx, gy, gz, area = _face_gradient(faces, f, points, values[faces[f, 0]],
+                                                  values[faces[f, 1]], values[faces[f, 2]])
+                s_gradient[ns, 0], s_gradient[ns, 1], s_gradient[ns, 2] = gx, gy, gz
+                s_gradient[ns, 3] = area
+                ns += 1
     return nc, ns
 
 
@@ -210,6 +220,17 @@ def number(start, end, node_of):
     for k in range(count):
         node_of[node_edge[k]] = -1
     return node_edge[:count].copy(), first, last
+
+
+@kernel
+def node_segments(first, last, n_nodes):
+    """The lowest segment starting and the lowest ending at each node (−1: none)."""
+    node_from = np.full(n_nodes, -1, np.int32)
+    node_to = np.full(n_nodes, -1, np.int32)
+    for i in range(len(first) - 1, -1, -1):
+        node_from[first[i]] = i
+        node_to[last[i]] = i
+    return node_from, node_to
 
 
 @inline
@@ -250,13 +271,13 @@ def _lerp(values, a, b, t):
 
 
 @inline
-def _face_gradient(faces, f, points, phi, wx, wy, wz):
-    """(A ∇φ)·ŵ and the area A of triangle ``f``, φ (its three vertex values) linear on it.
+def _face_gradient(faces, f, points, phi0, phi1, phi2):
+    """A ∇φ and the area A of triangle ``f``, φ (its three vertex values) linear on it.
 
     With unit normal N̂ and edges e_i opposite vertex i, A ∇φ = Σ_i φ_i N̂ × e_i / 2 = N̂ × E / 2
     with E = Σ_i φ_i e_i = (φ2 − φ0) u + (φ0 − φ1) v (u = p1 − p0, v = p2 − p0), so
-    (A ∇φ)·ŵ = N·(E × ŵ) / (2 |N|) with N = u × v = 2 A N̂: one cross product for the normal, one
-    for the gradient. Weighting by A makes a sum over the triangles around a point the
+    A ∇φ = N × E / (2 |N|) with N = u × v = 2 A N̂: one cross product for the normal, one for
+    the gradient. Weighting by A makes a sum over the triangles around a point the
     area-weighted mean of their gradients, in which near-degenerate slivers (whose gradient is
     ill-conditioned) count for almost nothing."""
     p0, p1, p2 = faces[f, 0], faces[f, 1], faces[f, 2]
@@ -264,45 +285,47 @@ def _face_gradient(faces, f, points, phi, wx, wy, wz):
     vx, vy, vz = _sub(points, p2, p0)
     nx, ny, nz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
     double_area = math.sqrt(nx * nx + ny * ny + nz * nz)
-    cu, cv = phi[2] - phi[0], phi[0] - phi[1]
+    cu, cv = np.float64(phi2) - phi0, np.float64(phi0) - phi1
     ex, ey, ez = cu * ux + cv * vx, cu * uy + cv * vy, cu * uz + cv * vz
-    gx, gy, gz = ey * wz - ez * wy, ez * wx - ex * wz, ex * wy - ey * wx
-    return (nx * gx + ny * gy + nz * gz) / (2 * max(double_area, 1e-30)), double_area / 2
+    scale = 2 * max(double_area, 1e-30)
+    return ((ny * ez - nz * ey) / scale, (nz * ex - nx * ez) / scale,
+            (nx * ey - ny * ex) / scale, double_area / 2)
 
 
 @kernel
-def suggestive_nodes(edges, edge_faces, faces, node_edge, lo, hi, points, normals, shape, k1, k2,
-                     e, sp, values, face_tile, visited, min_sin, min_strength, unit, out_points,
-                     out_strength, out_ok):
+def _unsegmented_gradient(faces, f, points, normals, shape, k1, k2, e, sp, values, known):
+    """A ∇κ_r and A of a triangle that carries no suggestive segment, from the κ_r of
+    :func:`vertex_values` if it is ``known`` there, else computed (a called kernel, not inlined:
+    the path is rare, and a branch around inlined array code slows the caller's loop down)."""
+    phi = np.empty(3, np.float32)
+    for i in range(3):
+        v = faces[f, i]
+        phi[i] = values[v] if known else np.float32(radial(points, normals, shape, k1, k2, v, e, sp))
+    return _face_gradient(faces, f, points, phi[0], phi[1], phi[2])
+
+
+@kernel
+def suggestive_nodes(edges, edge_faces, faces, node_edge, node_from, node_to, segment_face,
+                     segment_gradient, lo, hi, points, normals, shape, k1, k2, e, sp, values,
+                     face_tile, visited, min_sin, min_strength, unit, out_points, out_strength,
+                     out_ok):
     """Crossing points of κ_r = 0 on nodes [lo, hi), their strength D_ŵ κ_r · ``unit`` and whether
     they pass DeCarlo et al.'s (2003) tests: D_w κ_r > 0, n·v ≥ sin θ_c and strength ≥ t_d.
 
     D_ŵ κ_r is the area-weighted mean gradient of the linear κ_r over the two triangles of the
     crossed edge, along ŵ = w/|w|; 0 where both are degenerate. It is computed only at the points
     that pass the angle test (the others are dropped whatever their strength; theirs is left 0).
-    κ_r at a vertex is :func:`vertex_values`' float32 value where it computed one this view (on
-    the faces of ``visited`` tiles), else the same computation.
+    A triangle's A ∇κ_r is its segment's (``segment_gradient``, from :func:`face_segments`) when
+    it carries the segment starting (``node_from``) or ending (``node_to``) at the node; else
+    (a triangle the front pre-test dropped) it is computed here, from :func:`vertex_values`'
+    κ_r where it computed one this view (on the faces of ``visited`` tiles) or the same
+    computation. Every node lies on a segment's triangle, so κ_r at the edge's ends is known.
     """
-    phi = np.empty((2, 3))
     for k in range(lo, hi):
         edge = node_edge[k]
         side_count = 1 if edge_faces[edge, 1] == edge_faces[edge, 0] else 2
-        at_a = at_b = 0.0
         a, b = edges[edge, 0], edges[edge, 1]
-        for side in range(side_count):  # κ_r at the corners of both triangles
-            f = edge_faces[edge, side]
-            known = visited[face_tile[f]]
-            for i in range(3):
-                v = faces[f, i]
-                if known:
-                    phi[side, i] = values[v]
-                else:
-                    phi[side, i] = np.float32(radial(points, normals, shape, k1, k2, v, e, sp))
-                if v == a:
-                    at_a = phi[side, i]
-                elif v == b:
-                    at_b = phi[side, i]
-        t = _fraction(at_a, at_b)
+        t = _fraction(np.float64(values[a]), np.float64(values[b]))
         px, py, pz = _lerp(points, a, b, t)
         out_points[k, 0], out_points[k, 1], out_points[k, 2] = px, py, pz
         nx, ny, nz = _lerp(normals, a, b, t)
@@ -318,11 +341,22 @@ def suggestive_nodes(edges, edge_faces, faces, node_edge, lo, hi, points, normal
         w = math.sqrt(ww) if passes else 1.0
         wx, wy, wz = wx / w, wy / w, wz / w
         along = area = 0.0
+        s0, s1 = node_from[k], node_to[k]
         for side in range(side_count if passes else 0):
-            more, extra = _face_gradient(faces, edge_faces[edge, side], points, phi[side], wx, wy,
-                                         wz)
-            along += more
-            area += extra
+            f = edge_faces[edge, side]
+            if s0 >= 0 and segment_face[s0] == f:
+                gx, gy, gz, more = (segment_gradient[s0, 0], segment_gradient[s0, 1],
+                                    segment_gradient[s0, 2], segment_gradient[s0, 3])
+            elif s1 >= 0 and segment_face[s1] == f:
+                gx, gy, gz, more = (segment_gradient[s1, 0], segment_gradient[s1, 1],
+                                    segment_gradient[s1, 2], segment_gradient[s1, 3])
+            else:
+                gx, gy, gz, more = _unsegmented_gradient(
+                    faces, f, points, normals, shape, k1, k2, e, sp, values,
+                    visited[face_tile[f]],
+                )
+            along += gx * wx + gy * wy + gz * wz
+            area += more
         strength = (along / area if area > 0 else 0.0) * unit
         out_strength[k] = strength
         out_ok[k] = passes and strength > 0 and strength >= min_strength

@@ -215,7 +215,7 @@ class LineExtractor:
         seed interactive mode."""
         view = _view(eye)
         if self._scratch is None:
-            self._scratch = _Scratch(len(surface.points), len(surface.edges))
+            self._scratch = _Scratch(surface)
         scratch = self._scratch
         near_min = math.sin(math.radians(min_angle_deg)) - FRONT_SLACK
         count = surface.tiles.count
@@ -241,27 +241,34 @@ class LineExtractor:
                 part, visited, surface.tile_own_start, surface.tile_foreign_start,
                 surface.tile_foreign, surface.tile_foreign_owner, surface.points,
                 surface.normals, surface.shape, surface.k1, surface.k2, *view, near_min,
-                with_radial, scratch.positive, scratch.near, scratch.kr,
+                with_radial, scratch.flags, scratch.kr,
             )
 
         def segments(part):
             nc, ns = int(face_count.take(part).sum()), int(candidate_count.take(part).sum())
             c = [np.empty(nc, np.int32) for _ in range(3)]
-            s = [np.empty(ns, np.int32) for _ in range(3)]
+            s = [np.empty(ns, np.int32) for _ in range(3)] + [np.empty((ns, 4))]
             nc, ns = crossings.face_segments(
-                part, contour_on, suggestive_on, surface.tiles.start,
-                surface.suggestive_tile_start, surface.suggestive_faces, surface.faces,
-                surface.face_edges, scratch.positive, scratch.near, scratch.kr, *c, *s,
+                part, contour_on, suggestive_on, surface.tiles.start, scratch.candidate,
+                surface.faces, surface.face_edges, surface.points, scratch.flags, scratch.kr,
+                *c, *s,
             )
-            return [x[:nc] for x in c], [x[:ns] for x in s]
+            return [x[:nc] for x in c] + [_NO_GRADIENT], [x[:ns] for x in s]
 
         map_ordered(evaluate, parts, threads)  # every value, before any face reads one
         found = list(zip(*map_ordered(segments, parts, threads))) or [[], []]
         found = {k: found[i] for i, k in enumerate(KINDS) if k in selected}
 
         def numbered(kind):
-            start, end, face = (np.concatenate(x) for x in zip(*found[kind] or [[_NONE] * 3]))
-            return (*crossings.number(start, end, scratch.node_of(kind)), face)
+            start, end, face, gradient = (
+                np.concatenate(x) for x in zip(*found[kind] or [[_NONE] * 3 + [_NO_GRADIENT]])
+            )
+            node_edge, first, last = crossings.number(start, end, scratch.node_of(kind))
+            if kind == "suggestive":  # which triangles' gradients the segments hold
+                ends = crossings.node_segments(first, last, len(node_edge))
+            else:
+                ends = (_NONE, _NONE)
+            return node_edge, first, last, *ends, face, gradient
 
         kinds = list(selected)
         nodes = dict(zip(kinds, map_ordered(numbered, kinds, min(threads, len(kinds)))))
@@ -270,7 +277,7 @@ class LineExtractor:
         )
 
         def polylines(kind):
-            node_edge, start, end, face = nodes[kind]
+            node_edge, start, end, _, _, face, _ = nodes[kind]
             points, strength, ok = values[kind]
             if ok is not None:  # suggestive: both ends must pass the thresholds
                 start, end, face = crossings.kept(ok, start, end, face)
@@ -305,7 +312,7 @@ class LineExtractor:
 
         def run(task):
             kind, lo, hi = task
-            node_edge = numbered[kind][0]
+            node_edge, _, _, node_from, node_to, face, gradient = numbered[kind]
             points, strength, ok = out[kind]
             if kind == "contours":
                 crossings.contour_nodes(
@@ -314,9 +321,9 @@ class LineExtractor:
                 )
             else:
                 crossings.suggestive_nodes(
-                    surface.edges, surface.edge_faces, surface.faces, node_edge, lo, hi,
-                    surface.points, surface.normals, surface.shape, surface.k1, surface.k2,
-                    *view, self._scratch.kr, surface.tiles.face_tile, visited,
+                    surface.edges, surface.edge_faces, surface.faces, node_edge, node_from,
+                    node_to, face, gradient, lo, hi, surface.points, surface.normals,
+                    surface.shape, surface.k1, surface.k2, *view, self._scratch.kr, surface.tiles.face_tile, visited,
                     math.sin(math.radians(min_angle_deg)), min_strength,
                     surface.feature_size**2, points, strength, ok,
                 )
@@ -341,18 +348,22 @@ class LineExtractor:
 
 
 _NONE = np.zeros(0, np.int32)
+_NO_GRADIENT = np.zeros((0, 4))
 
 
 class _Scratch:
-    """Per-view work arrays of one extractor, allocated once: sign bytes and κ_r (float32) per
-    vertex, and per kind one int32 per mesh edge for :func:`.crossings.number` (left all −1
-    after each use), so that both kinds are numbered side by side."""
+    """Per-view work arrays of one extractor, allocated once: flag bytes
+    (:data:`.crossings.FACING` …) and κ_r (float32) per vertex, the candidate faces of
+    suggestive contours as one byte per face, and per kind one int32 per mesh edge for
+    :func:`.crossings.number` (left all −1 after each use), so that both kinds are numbered
+    side by side."""
 
-    def __init__(self, n_vertices: int, n_edges: int) -> None:
-        self.positive = np.zeros(n_vertices, np.uint8)
-        self.near = np.zeros(n_vertices, np.uint8)
-        self.kr = np.zeros(n_vertices, np.float32)
-        self.n_edges = n_edges
+    def __init__(self, surface: IsoSurface) -> None:
+        self.flags = np.zeros(len(surface.points), np.uint8)
+        self.kr = np.zeros(len(surface.points), np.float32)
+        self.candidate = np.zeros(len(surface.faces), np.uint8)
+        self.candidate[surface.suggestive_faces] = 1
+        self.n_edges = len(surface.edges)
         self._node_of: dict[str, np.ndarray] = {}
 
     def node_of(self, kind: str) -> np.ndarray:
