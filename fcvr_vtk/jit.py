@@ -34,8 +34,9 @@ import os
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 import numba  # noqa: E402 (after the wait policy)
+import numba.extending  # noqa: E402
 
-__all__ = ["kernel", "inline", "parallel_kernel", "prange"]
+__all__ = ["kernel", "inline", "parallel_kernel", "prange", "overload"]
 
 prange = numba.prange
 
@@ -47,3 +48,10 @@ kernel = numba.njit(**_OPTIONS)
 inline = numba.njit(inline="always", **_OPTIONS)
 #: a kernel whose ``prange`` loops run on numba's threads
 parallel_kernel = numba.njit(parallel=True, **_OPTIONS)
+
+
+def overload(func):
+    """Register compiled implementations of the pure-Python ``func``, chosen by the argument
+    types at compile time (numba's ``overload``: e.g. one helper for a packed uint32 pixel row
+    and another for a float (W, 4) row, inlined into one kernel)."""
+    return numba.extending.overload(func, jit_options=_OPTIONS)

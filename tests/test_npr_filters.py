@@ -209,3 +209,39 @@ def test_line_layer_order():
     # no context in front: both orders show the lines over the focus
     none = np.zeros((2, 2, 4), np.uint8)
     assert np.array_equal(npr.under_front(lines, focus, none), npr.over(lines, focus))
+
+
+@pytest.mark.parametrize("radius", [1, 3, 10])
+def test_uint8_kuwahara_is_the_reference_rounded_and_ties_go_to_the_first_quadrant(radius):
+    """Integer window sums: exact, so equal variances are exact ties (on a plane every quadrant
+    away from the border has the same variance and its own mean: the first one, top-left, wins);
+    the mean rounded half to even as ``np.rint``."""
+    rng = np.random.default_rng(radius)
+    noisy = rng.integers(0, 256, (21, 26, 4)).astype(np.uint8)
+    step = np.zeros((20, 24, 4), np.uint8)
+    step[:, 11:] = (200, 90, 30, 255)
+    step[13:, :, 1] = 160
+    yy, xx = np.mgrid[:20, :24]
+    plane = np.dstack([3 * xx + 5 * yy, 2 * xx, 4 * yy, np.full_like(xx, 255)]).astype(np.uint8)
+    # the reference's float variances are exact (so are its ties) when n = (r + 1)² is a power of 2
+    images = (noisy, step, plane) if radius in (1, 3) else (noisy, step)
+    for img in images:
+        expected = np.rint(_kuwahara_reference(img, radius)).astype(np.uint8)
+        assert np.array_equal(npr.kuwahara(img, radius), expected)
+    # pixels kept by the mask are the input's, the others as without it
+    keep = rng.random(noisy.shape[:2]) < 0.3
+    out = npr.kuwahara(noisy, radius, keep=keep)
+    assert np.array_equal(out[keep], noisy[keep])
+    assert np.array_equal(out[~keep], npr.kuwahara(noisy, radius)[~keep])
+
+
+@pytest.mark.parametrize("sigma", [1.0, 2.5])
+def test_renormalised_blur_is_skimages_bleed_over_correction(photo, sigma):
+    """Canny's blur: taps past the border left out and the rest renormalised, as
+    ``skimage.feature.canny`` divides ``gaussian(constant)`` by ``gaussian(ones, constant)``."""
+    from fcvr_vtk.npr.blur import gaussian
+
+    expected = filters.gaussian(photo, sigma, mode="constant") / filters.gaussian(
+        np.ones_like(photo), sigma, mode="constant"
+    )
+    assert np.abs(gaussian(photo, sigma, border="renormalised") - expected).max() <= 1e-5

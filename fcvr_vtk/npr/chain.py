@@ -1,10 +1,11 @@
 """A scene's :class:`~fcvr_vtk.scene.Style` applied to one frame's layers (thesis Fig 3.13).
 
-:func:`edge_layer` runs the style's edge detector on the focus-diffuse layer (ambient + diffuse,
-no specular: highlights would make edges of their own, §3.3.4.1) and returns an RGBA line
-layer on the focus; :func:`stylise` abstracts the context pixels of the final image (those the
-focus does not cover: Kuwahara, then saturation variation) and composites the lines in the
-style's order.
+:func:`edge_pixels` runs the style's edge detector on the focus-diffuse layer (ambient +
+diffuse, no specular: highlights would make edges of their own, §3.3.4.1); :func:`stylise`
+abstracts the context pixels of the final image (those the focus does not cover: Kuwahara, then
+saturation variation) and composites the lines of those edges on the focus in the style's order.
+Every step is a compiled kernel on the uint8 layers (:func:`~.layers.composite_lines` makes no
+line layer of its own), so that the heaviest style fits in a frame.
 """
 
 from __future__ import annotations
@@ -14,13 +15,13 @@ import numpy as np
 from ..scene import Style
 from .abstraction import kuwahara, vary_saturation
 from .edges import canny, dog_edges, luminance, sobel_edges
-from .layers import line_layer, over, under_front
+from .layers import composite_lines
 
-__all__ = ["edge_layer", "abstract_context", "stylise"]
+__all__ = ["edge_pixels", "abstract_context", "stylise"]
 
 
-def edge_layer(style: Style, focus_diffuse: np.ndarray, focus_mask: np.ndarray) -> np.ndarray:
-    """The RGBA line layer of ``style.edges`` on the focus (uint8 premultiplied (H, W, 4))."""
+def edge_pixels(style: Style, focus_diffuse: np.ndarray) -> np.ndarray:
+    """The edge pixels (bool (H, W)) of ``style.edges`` in the focus-diffuse layer."""
     grey = luminance(focus_diffuse)
     if style.edges == "sobel":
         edges = sobel_edges(grey, style.sobel_threshold)
@@ -31,19 +32,17 @@ def edge_layer(style: Style, focus_diffuse: np.ndarray, focus_mask: np.ndarray) 
         edges = canny(grey, style.canny_sigma, style.canny_low, high, style.canny_hysteresis)
     else:
         edges = np.zeros(grey.shape, bool)
-    return line_layer(edges & focus_mask, style.edge_color)
+    return edges
 
 
 def abstract_context(style: Style, final: np.ndarray, focus_mask: np.ndarray) -> np.ndarray:
     """``final`` with the style's abstraction applied where ``focus_mask`` is False."""
-    if not style.abstracts:
-        return final
     out = final
     if style.kuwahara_radius > 0:
-        out = kuwahara(out, style.kuwahara_radius)
+        out = kuwahara(out, style.kuwahara_radius, keep=focus_mask)
     if style.saturation < 1.0:
-        out = vary_saturation(out, style.saturation)
-    return np.where(focus_mask[..., None], final, out)
+        out = vary_saturation(out, style.saturation, keep=focus_mask)
+    return out
 
 
 def stylise(
@@ -67,9 +66,10 @@ def stylise(
         return image
     if focus_diffuse is None or focus_mask is None:
         raise ValueError(f"the {style.edges} edges need the focus-diffuse layer and its mask")
-    lines = edge_layer(style, focus_diffuse, focus_mask)
-    if style.order == "lines-under-context":
-        if context_front is None:
-            raise ValueError("the order lines-under-context needs the context-front layer")
-        return under_front(lines, image, context_front)
-    return over(lines, image)
+    under = style.order == "lines-under-context"
+    if under and context_front is None:
+        raise ValueError("the order lines-under-context needs the context-front layer")
+    edges = edge_pixels(style, focus_diffuse)
+    return composite_lines(
+        image, edges, focus_mask, style.edge_color, context_front if under else None
+    )

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .blur import gaussian
+from .blur import blur_difference, gaussian
 from ..jit import kernel, parallel_kernel, prange
 
 __all__ = [
@@ -55,7 +55,21 @@ def luminance(image: np.ndarray) -> np.ndarray:
         raise ValueError(f"an image must be (H, W), (H, W, 3) or (H, W, 4), got {a.shape}")
     if a.shape[2] == 1:
         return a[..., 0].astype(np.float32) * scale
-    return (a[..., :3].astype(np.float32) @ _LUMA) * scale
+    out = np.empty(a.shape[:2], np.float32)
+    _luma(a, _LUMA * scale, out)
+    return out
+
+
+@parallel_kernel
+def _luma(rgb, weights, out):
+    h, w = out.shape
+    for y in prange(h):
+        for x in range(w):
+            out[y, x] = (
+                weights[0] * np.float32(rgb[y, x, 0])
+                + weights[1] * np.float32(rgb[y, x, 1])
+                + weights[2] * np.float32(rgb[y, x, 2])
+            )
 
 
 @parallel_kernel
@@ -99,7 +113,7 @@ def difference_of_gaussians(
     image: np.ndarray, sigma: float = 1.0, ratio: float = MARR_HILDRETH_RATIO
 ) -> np.ndarray:
     """``G_σ(image) − G_{ratio·σ}(image)`` (float32 (H, W)), edge pixels repeated."""
-    return gaussian(image, sigma) - gaussian(image, ratio * sigma)
+    return blur_difference(image, sigma, ratio * sigma)
 
 
 def dog_edges(

@@ -7,7 +7,9 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["line_layer", "over", "under_front"]
+from ..jit import parallel_kernel, prange
+
+__all__ = ["line_layer", "over", "under_front", "composite_lines"]
 
 
 def line_layer(
@@ -53,3 +55,55 @@ def under_front(lines: np.ndarray, final: np.ndarray, front: np.ndarray) -> np.n
     g = final.astype(np.float32)
     out = f + (1.0 - f[..., 3:4] / 255.0) * l_ + (1.0 - l_[..., 3:4] / 255.0) * (g - f)
     return np.clip(np.rint(out), 0, 255).astype(np.uint8)
+
+
+def composite_lines(
+    image: np.ndarray,
+    edges: np.ndarray,
+    mask: np.ndarray,
+    color: tuple[float, float, float],
+    front: np.ndarray | None = None,
+) -> np.ndarray:
+    """The line layer of ``edges & mask`` in ``color`` composited with ``image`` in one pass:
+    ``over(line_layer(edges & mask, color), image)``, or with ``front`` (the context in front
+    of the focus) ``under_front(line_layer(...), image, front)`` — the same bytes, without the
+    layer and the float temporaries (uint8 (H, W, 4))."""
+    colour = line_layer(np.ones((1, 1), bool), color)[0, 0, :3]  # the layer's own rounding
+    out = np.empty(image.shape, np.uint8)
+    under = front is not None
+    _composite(
+        np.ascontiguousarray(image, np.uint8),
+        np.ascontiguousarray(edges, np.bool_),
+        np.ascontiguousarray(mask, np.bool_),
+        colour,
+        np.ascontiguousarray(front, np.uint8) if under else image[:0, :0],
+        under,
+        out,
+    )
+    return out
+
+
+@parallel_kernel
+def _composite(image, edges, mask, colour, front, under, out):
+    """An opaque line pixel is ``colour`` (lines last) or ``front + (1 − α_front) · line`` (lines
+    under the context in front, the float32 steps of :func:`under_front` with the line's alpha
+    1: its last term is 0); every other pixel keeps ``image`` (in both orders the formulas give
+    exactly that for a transparent line pixel)."""
+    h, w = edges.shape
+    inv = np.float32(255.0)
+    for y in prange(h):
+        for x in range(w):
+            if not (edges[y, x] and mask[y, x]):
+                for k in range(4):
+                    out[y, x, k] = image[y, x, k]
+                continue
+            if not under:
+                for k in range(3):
+                    out[y, x, k] = colour[k]
+                out[y, x, 3] = 255
+                continue
+            keep = np.float32(1.0) - np.float32(front[y, x, 3]) / inv
+            for k in range(4):
+                line = np.float32(colour[k]) if k < 3 else np.float32(255.0)
+                v = np.rint(np.float32(front[y, x, k]) + keep * line)
+                out[y, x, k] = min(max(v, np.float32(0.0)), np.float32(255.0))
