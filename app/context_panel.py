@@ -7,7 +7,7 @@ style stay. The shift slider (3D Slicer's volume rendering module has the same) 
 current transfer functions along the data range, from the points they had when the shift
 started: a preset, an edit in the editor or a change from elsewhere sets that origin anew and
 the slider back to 0. Opacity scale, desaturation and the AO parameters are uniforms; moving
-points or the shift gives VTK new transfer functions.
+points or the shift gives VTK new transfer functions (table uploads, the compiled shader kept).
 """
 
 from __future__ import annotations

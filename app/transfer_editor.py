@@ -7,7 +7,8 @@ rescaled to the points when they are replaced (a preset, the console), not durin
 colour strip under the plot the colour stops move the same way; a double-click on a stop
 chooses its colour, elsewhere in the strip it adds a stop of the colour there.
 
-Every edit writes ``scene.context`` (new transfer functions: VTK rebuilds its shader).
+Every edit writes ``scene.context``: new transfer functions, uploaded as VTK's lookup tables;
+the compiled shader program stays (``tests/test_app_panels.py`` checks it).
 """
 
 from __future__ import annotations

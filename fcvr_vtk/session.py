@@ -10,9 +10,18 @@ A session is versioned JSON (:data:`SESSION_VERSION`)::
               "view_angle": 30.0, "parallel_scale": 120.0, "parallel": false},
      "layout": "<the window's dock layout, base64>" or null}
 
-``view`` is the renderer's camera as the user left it (the scene's camera says where a view
-starts; the mouse moves on from there). No patient identifier is written: the scan is named by
-its path and series UID only (a folder named after the patient is the user's own name for it).
+``view`` is the renderer's camera as the user left it (the scene's camera holds it too, written
+back when the mouse lets go). The scan is named by its path and series UID. The path is written
+relative to the session's folder when the scan lies inside it (a study folder moved or copied
+with its session still opens), else absolute.
+
+Patient identifiers: a DICOM folder or file is often named after the patient. Before the path
+is written, :func:`identifiers_in_path` looks for the scan's own identifiers in it (the name's
+parts, the patient ID, the birth date, the accession number; case and separators ignored); if
+one is there the location is left out (``"path": null``, the series UID kept) unless the caller
+says ``keep_location=True`` — the desktop app asks the user, with leaving it out the default.
+Opening such a session asks where the scan is. A scan without identifiers in its file (NIfTI,
+NRRD) cannot be checked: its path is written as the user named it.
 :func:`read_session` reads defensively (:mod:`fcvr_vtk.json_file`) and checks every field
 before anything is returned, so a corrupt or newer file is one :class:`~fcvr_vtk.errors.FcvrError`
 and the caller changes nothing; :func:`write_session` writes a temporary file and renames it.
@@ -33,8 +42,12 @@ from .camera import ViewGeometry
 from .errors import FcvrError, SceneError
 from .json_file import read_json_file
 from .scene import Scene
+from .volume import PatientIdentity
 
-__all__ = ["SESSION_VERSION", "Session", "view_of", "read_session", "write_session"]
+__all__ = [
+    "SESSION_VERSION", "Session", "view_of", "identifiers_in_path", "stored_path", "read_session",
+    "write_session",
+]
 
 SESSION_VERSION = 1
 #: largest session file read (a scene is at most 4 MiB, the layout a few KiB)
@@ -80,6 +93,40 @@ def _view_from_dict(data: Any) -> ViewGeometry:
     if not isinstance(data["parallel"], bool):
         raise FcvrError("view.parallel must be true or false")
     return ViewGeometry(**vectors, view_angle=angle, parallel_scale=scale, parallel=data["parallel"])
+
+
+#: identifier parts shorter than this are not looked for (initials match everywhere)
+_MIN_PART = 3
+_SEPARATORS = re.compile(r"[^0-9a-z]+")
+
+
+def identifiers_in_path(path: str | Path, identity: PatientIdentity) -> list[str]:
+    """Which of the patient's identifiers appear in ``path`` (the kinds — "patient name",
+    "patient ID", "birth date", "accession number" — never the values): each name part
+    (``^``/space separated) of at least three characters, and each other identifier, compared
+    without case and with every run of separators (``_``, ``-``, ``.``, ``/``, spaces...)
+    ignored, so ``DOE^JANE`` is found in ``/scans/doe_jane/`` and in ``/scans/JaneDoe``."""
+    flat = _SEPARATORS.sub("", str(path).lower())
+    found = []
+    parts = [p for p in re.split(r"[\^\s,]+", identity.name.lower()) if len(p) >= _MIN_PART]
+    if any(_SEPARATORS.sub("", p) in flat for p in parts):
+        found.append("patient name")
+    for kind, value in (
+        ("patient ID", identity.patient_id),
+        ("birth date", identity.birth_date),
+        ("accession number", identity.accession_number),
+    ):
+        key = _SEPARATORS.sub("", value.lower())
+        if len(key) >= _MIN_PART and key in flat:
+            found.append(kind)
+    return found
+
+
+def stored_path(data_path: Path, session_path: Path) -> Path:
+    """``data_path`` as a session at ``session_path`` writes it: relative to the session's
+    folder when the scan lies inside it, else absolute."""
+    data, folder = Path(data_path).resolve(), Path(session_path).resolve().parent
+    return data.relative_to(folder) if data.is_relative_to(folder) else data
 
 
 @dataclasses.dataclass
@@ -159,17 +206,40 @@ def _vector(name: str, value: Any) -> tuple[float, float, float]:
 
 
 def read_session(path: str | Path) -> Session:
-    """The session in ``path``; :class:`FcvrError` naming the file says what is wrong."""
+    """The session in ``path`` (a relative scan path taken from the session's folder);
+    :class:`FcvrError` naming the file says what is wrong."""
     data = read_json_file(path, MAX_SESSION_BYTES)
     try:
-        return Session.from_dict(data)
+        session = Session.from_dict(data)
     except FcvrError as exc:
         raise FcvrError(f"{path}: {exc}") from None
+    if session.data_path is not None and not session.data_path.is_absolute():
+        session.data_path = Path(path).resolve().parent / session.data_path
+    return session
 
 
-def write_session(path: str | Path, session: Session) -> None:
-    """Write ``session`` to ``path`` atomically (a temporary file renamed onto it)."""
+def write_session(
+    path: str | Path,
+    session: Session,
+    identity: PatientIdentity | None = None,
+    keep_location: bool = False,
+) -> list[str]:
+    """Write ``session`` to ``path`` atomically (a temporary file renamed onto it), its scan
+    path relative to the session's folder when inside it (:func:`stored_path`).
+
+    ``identity`` is the scan's: when its identifiers appear in the path written
+    (:func:`identifiers_in_path`) the location is left out unless ``keep_location``. Returns
+    the kinds of identifier found (empty: the path holds none the scan names).
+    """
     from .cli.output import write_output
 
-    text = json.dumps(session.to_dict(), indent=1)
+    out = dataclasses.replace(session)
+    found: list[str] = []
+    if out.data_path is not None:
+        out.data_path = stored_path(out.data_path, Path(path))
+        found = identifiers_in_path(Path(session.data_path).resolve(), identity or PatientIdentity())
+        if found and not keep_location:
+            out.data_path = None
+    text = json.dumps(out.to_dict(), indent=1)
     write_output(Path(path), lambda tmp: tmp.write_text(text, encoding="utf-8"))
+    return found

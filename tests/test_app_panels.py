@@ -104,6 +104,46 @@ def test_context_preset_and_shift_change_the_image(window, qtbot):
     assert window.preset_name == "ct-skin"
 
 
+def test_transfer_function_edits_keep_the_compiled_shader_program(window, qtbot):
+    """A point dragged in the Context editor, the preset shift and a colour stop moved: VTK
+    regenerates the shader source (its property's MTime includes the transfer functions) but
+    the source is the same, so its shader cache hands back the same compiled program — no
+    GLSL compile; the new tables are texture uploads. The image changes each time."""
+    from PySide6 import QtCore
+    from vtkmodules.vtkCommonCore import vtkCommand
+
+    fcv = window.handle.focus_context
+    cache = window.view.ren_win.GetShaderCache()
+    programs = []
+    tag = fcv.mapper.AddObserver(
+        vtkCommand.VolumeMapperRenderEndEvent,
+        lambda *_: programs.append(cache.GetLastShaderBound().GetAddressAsString("vtkObject")),
+    )
+    panel = window.panel("Context")
+    window.docks["Context"].raise_()
+    editor = panel.editor
+    qtbot.waitExposed(editor)
+    frames = [_frame(window)]
+    colors = window.scene.context.color_points
+    window.scene.context.color_points = tuple((v, 1.0, 0.1, 0.1) for v, *_ in colors)  # all red
+    frames.append(_frame(window))
+    points = window.scene.context.opacity_points
+    i = max(range(len(points)), key=lambda k: points[k][1])  # the most opaque point
+    at = lambda v, a: QtCore.QPoint(round(float(editor.to_x(v))), round(float(editor.to_y(a / editor.top))))  # noqa: E731
+    Left = QtCore.Qt.MouseButton.LeftButton
+    qtbot.mousePress(editor, Left, pos=at(*points[i]))
+    qtbot.mouseMove(editor, pos=at(points[i][0], editor.top))
+    qtbot.mouseRelease(editor, Left, pos=at(points[i][0], editor.top))
+    assert window.scene.context.opacity_points[i][1] > 1.2 * points[i][1]
+    frames.append(_frame(window))
+    panel.shift.slider.setValue(panel.shift.slider.value() + 100)
+    frames.append(_frame(window))
+    fcv.mapper.RemoveObserver(tag)
+    assert len(set(programs)) == 1, "a transfer-function edit compiled a new shader program"
+    changes = [float(np.abs(a - b).mean()) for a, b in zip(frames, frames[1:])]
+    assert min(changes) > 0.5, f"an edit did not change the image: {changes}"
+
+
 def test_transfer_editor_mouse_edits(window, qtbot):
     from PySide6 import QtCore
 

@@ -57,7 +57,7 @@ def test_a_saved_session_restores_the_same_picture(opened, qtbot, tmp_path):
     assert sessions.save(window, path)
     assert not [p for p in tmp_path.iterdir() if "partial" in p.name]
     data = json.loads(path.read_text())
-    assert data["fcvr_session"] == 1 and data["data"]["path"] == str(window.source.resolve())
+    assert data["fcvr_session"] == 1 and data["data"]["path"] == "scan.nii.gz"  # beside it: relative
 
     window.scene.focus.iso = 300.0
     camera.Azimuth(-80)
@@ -201,3 +201,40 @@ def test_a_mouse_rotation_is_written_back_to_the_scene_camera_and_a_session_keep
     after = _frame(other)
     assert after.shape == before.shape
     assert np.abs(after - before).mean() < 1.0, "the session did not restore the turned view"
+
+
+def test_a_scan_folder_named_after_the_patient_stays_out_of_the_session_by_default(
+    qtbot, tmp_path, monkeypatch
+):
+    """Saving asks (leaving the location out is the default answer); the session then holds
+    no identifier, and opening it asks where the scan is (here: answered) and shows the same
+    picture."""
+    from dicom_fixtures import axial_series
+
+    from fcvr_app import sessions
+
+    folder = axial_series(
+        tmp_path / "Doe_Jane-8775123" / "ct", n=6, size=(16, 12),
+        tags={"0010|0010": "DOE^JANE", "0010|0020": "8775123"},
+    )
+    window = shown_window(qtbot, size=(400, 300))
+    window.open_path(folder)
+    qtbot.waitUntil(lambda: window.source is not None, timeout=30_000)
+    assert window.volume.identity.patient_id == "8775123"
+    asked = []
+    monkeypatch.setattr(sessions, "ask_keep_location", lambda w, kinds: asked.append(kinds) or False)
+    path = tmp_path / "plan.fcvr.json"
+    assert sessions.save(window, path)
+    assert asked == [["patient name", "patient ID"]]
+    data = json.loads(path.read_text())
+    data.pop("layout")
+    text = json.dumps(data).lower()
+    assert "doe" not in text and "jane" not in text and "8775123" not in text
+    assert data["data"]["path"] is None and data["data"]["series_uid"]
+    before = _frame(window)
+
+    other = shown_window(qtbot, size=(400, 300))
+    sessions.open_session(other, path, locate=lambda: folder)
+    qtbot.waitUntil(lambda: other.source is not None and not other.opener.busy, timeout=30_000)
+    assert other.volume.metadata["series_uid"] == data["data"]["series_uid"]
+    assert np.abs(_frame(other) - before).mean() < 1.0

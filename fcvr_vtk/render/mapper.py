@@ -13,7 +13,10 @@ It observes the scene and applies each change the cheapest way:
 - focus on/off, shading model, gradient estimator, refinement method, shadows and ambient
   occlusion on/off, ridge/valley lines and volumetric contours on/off: new replacements (a
   shader rebuild);
-- context transfer-function points: new transfer functions (VTK rebuilds the shader);
+- context transfer-function points: new transfer functions. VTK regenerates the shader source
+  (its rebuild test compares the property's MTime, which includes the functions', with the
+  build time) but the source is unchanged, so its shader cache returns the same compiled
+  program: no GLSL compile, about 2 ms; the new tables are texture uploads;
 - sampling step / jitter: mapper settings (VTK rebuilds the shader);
 - lines drawn over the image (:attr:`overlay_lines`) on or off: a shader rebuild;
 - time-critical and adaptive sampling: the per-ray step code is in the shader while a

@@ -2,8 +2,9 @@
 
 Our shader applies the opacity scale and the desaturation as uniforms (no rebuild while a slider
 moves); VTK's plain shader (the fallback, and the reference renders) gets them baked into the
-functions instead (``baked=True``). Any change of the functions themselves makes VTK rebuild the
-shader. The gradient-magnitude modulation uses VTK's own gradient opacity.
+functions instead (``baked=True``). A change of the functions themselves makes VTK regenerate
+the shader source, which comes out the same: its shader cache hands back the compiled program
+(no compile; the tables are uploaded again). The gradient-magnitude modulation uses VTK's own gradient opacity.
 """
 
 from __future__ import annotations
