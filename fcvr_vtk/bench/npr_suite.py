@@ -37,18 +37,26 @@ from .result import SuiteResult, Table
 
 FRAME_GOAL = 1.3
 CHAIN_GOAL_MS = 30.0
+FILTER_GOAL = 1.0
 HEAVIEST = "DoG / Suggestive contours / Kuwahara"
 FRAME_STYLES = ("No style", "Sobel", "Canny", HEAVIEST, "Kuwahara", "Saturation variation")
 
 
 def _median_ms(fn: Callable[[], object], repeats: int) -> float:
+    return _median_wall_cpu_ms(fn, repeats)[0]
+
+
+def _median_wall_cpu_ms(fn: Callable[[], object], repeats: int) -> tuple[float, float]:
+    """Median wall and CPU milliseconds of ``fn`` after a warm-up call (the CPU time of every
+    thread of the process: on a shared machine the wall time also counts waiting for a core)."""
     fn()  # warm: compiled, caches filled
-    times = []
+    wall, cpu = [], []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         fn()
-        times.append(time.perf_counter() - t0)
-    return 1000.0 * statistics.median(times)
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    return 1000.0 * statistics.median(wall), 1000.0 * statistics.median(cpu)
 
 
 def _inputs(size: int) -> tuple[np.ndarray, np.ndarray]:
@@ -112,7 +120,8 @@ def _filter_rows(sizes: tuple[int, ...], repeats: int) -> list[dict]:
             a = _median_ms(ours, repeats)
             b = _median_ms(theirs, repeats)
             rows.append({"filter": name, "size": f"{size}²", "ours (ms)": a,
-                         "reference": ref, "reference (ms)": b, "ratio": a / b})  # fmt: skip
+                         "reference": ref, "reference (ms)": b, "ratio": a / b,
+                         "goal": f"≤ {FILTER_GOAL:.1f}×"})  # fmt: skip
     return rows
 
 
@@ -199,13 +208,14 @@ def _frame_rows(size: int, repeats: int) -> tuple[list[dict], list[dict]]:
         final = r.render(layers=False)
         lines = scene_lines(volume, r.scene)
         mask = layers.focus_mask
-        ms = _median_ms(
-            lambda: stylise(r.scene.style, final.rgba, mask, layers.focus_diffuse, mask), repeats
+        ms, cpu_ms = _median_wall_cpu_ms(
+            lambda: stylise(r.scene.style, final.rgba, mask, layers.focus_diffuse, mask),
+            max(repeats, 7),
         )
         t0 = time.perf_counter()
         scene_lines(volume, r.scene)
         chain.append({"style": HEAVIEST, "size": f"{size}²", "DoG + Kuwahara + compositing (ms)": ms,
-                      "goal (ms)": CHAIN_GOAL_MS,
+                      "CPU, all threads (ms)": cpu_ms, "goal (ms)": CHAIN_GOAL_MS,
                       "suggestive contours extraction (ms, object space)":
                           1000 * (time.perf_counter() - t0),
                       "line vertices": int(lines.GetNumberOfPoints()) if lines else 0})  # fmt: skip
@@ -272,13 +282,14 @@ def run(quick: bool = False) -> SuiteResult:
         f"Machine load (1/5/15-min averages) {load_before} before and {load_after} after: "
         "timings are ratios within this run. "
         f"Filters against their references: worst ratio {worst['ratio']:.2f} "
-        f"({worst['filter']} at {worst['size']}). "
+        f"({worst['filter']} at {worst['size']}; goal ≤ {FILTER_GOAL:.1f}×). "
     )
     if heaviest is not None and chain:
         summary += (
             f"Heaviest style ({HEAVIEST}) at {frame_size}²: frame {heaviest['× unstyled']:.2f}× "
             f"the unstyled one (goal {FRAME_GOAL}×), image-space chain "
-            f"{chain[0]['DoG + Kuwahara + compositing (ms)']:.0f} ms (goal {CHAIN_GOAL_MS:.0f} ms)."
+            f"{chain[0]['DoG + Kuwahara + compositing (ms)']:.0f} ms "
+            f"({chain[0]['CPU, all threads (ms)']:.0f} ms CPU; goal {CHAIN_GOAL_MS:.0f} ms)."
         )
     tables = [
         Table("Filters against scikit-image", list(filters[0]), filters,
@@ -298,7 +309,9 @@ def run(quick: bool = False) -> SuiteResult:
             "(style_pass.py). Image-space CPU: read-backs, filters, compositing inside the "
             "frame."))  # fmt: skip
         tables.append(Table("Heaviest style's chain", list(chain[0]), chain,
-                            "On the frame's own layers, without the read-backs."))
+                            "On the frame's own layers, without the read-backs (median wall "
+                            "time of 7 calls; the CPU column sums numba's threads: on a loaded "
+                            "machine the wall time also counts waiting for a core)."))
     tables.append(Table(
         "Saliency on the focus per style", list(saliency[0]), saliency,
         "Itti–Koch saliency (bench/saliency.py) of each style's 256² image over white; the "
