@@ -190,8 +190,9 @@ def face_segments(tiles, contour_on, suggestive_on, tile_start, candidate, faces
                 s_face[ns] = f
                 gx, gy, gz, area = _face_gradient(faces, f, points, values[faces[f, 0]],
                                                   values[faces[f, 1]], values[faces[f, 2]])
-                s_gradient[ns, 0], s_gradient[ns, 1], s_gradient[ns, 2] = gx, gy, gz
-                s_gradient[ns, 3] = area
+                # float32: as precise as the corners' points and κ_r it comes from
+                s_gradient[ns, 0], s_gradient[ns, 1] = np.float32(gx), np.float32(gy)
+                s_gradient[ns, 2], s_gradient[ns, 3] = np.float32(gz), np.float32(area)
                 ns += 1
     return nc, ns
 
@@ -292,6 +293,13 @@ def _face_gradient(faces, f, points, phi0, phi1, phi2):
             (nx * ey - ny * ex) / scale, double_area / 2)
 
 
+@inline
+def _row(gradient, i):
+    """Row ``i`` of a (n, 4) float32 array, as float64."""
+    return (np.float64(gradient[i, 0]), np.float64(gradient[i, 1]), np.float64(gradient[i, 2]),
+            np.float64(gradient[i, 3]))
+
+
 @kernel
 def _unsegmented_gradient(faces, f, points, normals, shape, k1, k2, e, sp, values, known):
     """A ∇κ_r and A of a triangle that carries no suggestive segment, from the κ_r of
@@ -301,7 +309,10 @@ def _unsegmented_gradient(faces, f, points, normals, shape, k1, k2, e, sp, value
     for i in range(3):
         v = faces[f, i]
         phi[i] = values[v] if known else np.float32(radial(points, normals, shape, k1, k2, v, e, sp))
-    return _face_gradient(faces, f, points, phi[0], phi[1], phi[2])
+    gx, gy, gz, area = _face_gradient(faces, f, points, phi[0], phi[1], phi[2])
+    # rounded as the segments' are (:func:`face_segments`)
+    return (np.float64(np.float32(gx)), np.float64(np.float32(gy)), np.float64(np.float32(gz)),
+            np.float64(np.float32(area)))
 
 
 @kernel
@@ -345,11 +356,9 @@ def suggestive_nodes(edges, edge_faces, faces, node_edge, node_from, node_to, se
         for side in range(side_count if passes else 0):
             f = edge_faces[edge, side]
             if s0 >= 0 and segment_face[s0] == f:
-                gx, gy, gz, more = (segment_gradient[s0, 0], segment_gradient[s0, 1],
-                                    segment_gradient[s0, 2], segment_gradient[s0, 3])
+                gx, gy, gz, more = _row(segment_gradient, s0)
             elif s1 >= 0 and segment_face[s1] == f:
-                gx, gy, gz, more = (segment_gradient[s1, 0], segment_gradient[s1, 1],
-                                    segment_gradient[s1, 2], segment_gradient[s1, 3])
+                gx, gy, gz, more = _row(segment_gradient, s1)
             else:
                 gx, gy, gz, more = _unsegmented_gradient(
                     faces, f, points, normals, shape, k1, k2, e, sp, values,

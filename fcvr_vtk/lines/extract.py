@@ -6,8 +6,8 @@ cells. Two stages:
 
 1. view-independent (:func:`~fcvr_vtk.lines.surface.build_surface`, cached by
    :class:`LineExtractor`): isosurface, normals, geometry tensor, block bounds;
-2. per view: n·v at every vertex, κ_r at the vertices of faces that can carry a suggestive
-   contour, zero crossings on faces → oriented segments → polylines.
+2. per view: n·v and κ_r once at each vertex of the face clusters the hierarchy of normal cones
+   cannot rule out, zero crossings on their faces → oriented segments → polylines.
 
 Suggestive contours (DeCarlo et al. 2003, §3–4) are the zeros of κ_r where D_w κ_r > 0, on the
 front-facing surface, kept only where
@@ -247,7 +247,7 @@ class LineExtractor:
         def segments(part):
             nc, ns = int(face_count.take(part).sum()), int(candidate_count.take(part).sum())
             c = [np.empty(nc, np.int32) for _ in range(3)]
-            s = [np.empty(ns, np.int32) for _ in range(3)] + [np.empty((ns, 4))]
+            s = [np.empty(ns, np.int32) for _ in range(3)] + [np.empty((ns, 4), np.float32)]
             nc, ns = crossings.face_segments(
                 part, contour_on, suggestive_on, surface.tiles.start, scratch.candidate,
                 surface.faces, surface.face_edges, surface.points, scratch.flags, scratch.kr,
@@ -260,9 +260,12 @@ class LineExtractor:
         found = {k: found[i] for i, k in enumerate(KINDS) if k in selected}
 
         def numbered(kind):
-            start, end, face, gradient = (
-                np.concatenate(x) for x in zip(*found[kind] or [[_NONE] * 3 + [_NO_GRADIENT]])
-            )
+            start, end, face, gradient = zip(*found[kind] or [[_NONE] * 3 + [_NO_GRADIENT]])
+            # one packet: its arrays as they are (the face ids are copied: they outlive the view
+            # as the next one's seeds, and their packet's buffer is as large as the search)
+            start, end, gradient = (x[0] if len(x) == 1 else np.concatenate(x)
+                                    for x in (start, end, gradient))
+            face = np.concatenate(face)
             node_edge, first, last = crossings.number(start, end, scratch.node_of(kind))
             if kind == "suggestive":  # which triangles' gradients the segments hold
                 ends = crossings.node_segments(first, last, len(node_edge))
@@ -323,9 +326,9 @@ class LineExtractor:
                 crossings.suggestive_nodes(
                     surface.edges, surface.edge_faces, surface.faces, node_edge, node_from,
                     node_to, face, gradient, lo, hi, surface.points, surface.normals,
-                    surface.shape, surface.k1, surface.k2, *view, self._scratch.kr, surface.tiles.face_tile, visited,
-                    math.sin(math.radians(min_angle_deg)), min_strength,
-                    surface.feature_size**2, points, strength, ok,
+                    surface.shape, surface.k1, surface.k2, *view, self._scratch.kr,
+                    surface.tiles.face_tile, visited, math.sin(math.radians(min_angle_deg)),
+                    min_strength, surface.feature_size**2, points, strength, ok,
                 )
 
         map_ordered(run, tasks, threads)
@@ -348,7 +351,7 @@ class LineExtractor:
 
 
 _NONE = np.zeros(0, np.int32)
-_NO_GRADIENT = np.zeros((0, 4))
+_NO_GRADIENT = np.zeros((0, 4), np.float32)
 
 
 class _Scratch:
@@ -423,9 +426,11 @@ def _polydata(parts: dict):
         n_conn += len(cn)
     poly = pv.PolyData()
     if n_points:
-        poly.points = np.concatenate(points).astype(np.float32)
+        poly.points = np.concatenate(points).astype(np.float32, copy=False)
         poly.lines = pv.CellArray.from_arrays(np.concatenate(offsets), np.concatenate(conn))
-    poly.point_data["strength"] = np.concatenate(strength or [np.zeros(0)]).astype(np.float32)
+    poly.point_data["strength"] = np.concatenate(strength or [np.zeros(0)]).astype(
+        np.float32, copy=False
+    )
     poly.cell_data["kind"] = np.concatenate(kind or [np.zeros(0, np.uint8)])
     return poly
 
