@@ -8,11 +8,15 @@ curvature is in 1/mm whatever the voxel shape.
 
 Second derivatives of raw scanner data are dominated by noise and quantisation; they are measured
 at scale σ (an isotropic Gaussian of σ mm applied before differencing, as Kindlmann et al. 2003 do
-with their reconstruction kernels). The volume is never smoothed whole: it is walked in slabs of
-``SLAB`` slices, and each slab smooths only the box around its vertices' stencils (plus the
-kernel's reach), in float32, then differentiates there. A smoothed voxel's value is the same
-sum in the same order whatever box it is computed in, so the result depends neither on the slabs
-nor on the threads; memory is a few slab boxes instead of a float copy of the volume.
+with their reconstruction kernels). The volume is never smoothed whole: it is cut into columns of
+``SLAB`` slices × ``COLUMN`` ² voxels, and each column that holds vertices smooths only the box
+around its vertices' stencils (plus the kernel's reach), in float32, then differentiates there.
+A bone surface in a chest CT touches about a third of such columns, and a column's box stays in
+the core's cache through the three separable passes (a slab-wide box streamed each pass through
+memory: 1.09 of 1.6 s CPU on that CT at σ 1.5 mm). A smoothed voxel's value is the same sum in
+the same order whatever box it is computed in, so the result depends neither on the columns, nor
+on the packets of columns the threads take, nor on the threads; memory is a few column boxes
+instead of a float copy of the volume.
 
 The geometry tensor follows thesis Eq 3.5–3.8 (after Kindlmann et al. 2003):
 
@@ -45,8 +49,13 @@ __all__ = [
 
 #: order of the 6 stored components of a symmetric 3x3 tensor
 SYM = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
-#: slices per slab of the derivative pass (fixed: the output must not depend on the threads)
+#: slices and (y, x) voxels of a column of the derivative pass (fixed: the output must not depend
+#: on the threads)
 SLAB = 24
+COLUMN = 32
+#: column packets handed to the threads: at most this many, of at least MIN_PACKET vertices
+PACKETS = 16
+MIN_PACKET = 1 << 14
 #: Gaussian kernels are cut at this many σ
 TRUNCATE = 3.0
 #: voxels around a grid edge's ends that the derivative stencils read (the Hessian's diagonal is
@@ -93,29 +102,41 @@ def grid_edges(pts, out_a, out_b, out_t, dims):
 
 
 @kernel
-def _smooth_box(raw, wx, wy, wz, out):
-    """Separable Gaussian (weights per axis) of ``raw`` (z, y, x) into ``out``, which is
-    ``raw`` cropped by each kernel's radius (x first, then y, then z)."""
-    nz, ny = raw.shape[0], raw.shape[1]
+def _smooth_box(array, lo, reach, wx, wy, wz, out):
+    """Separable Gaussian (weights per axis) of the volume ``array`` (z, y, x) into ``out``, the
+    box whose voxel (0, 0, 0) is ``lo`` (i, j, k): x first, then y, then z, each a float32 sum in
+    tap order; voxels beyond the volume's faces read as its border voxels ("nearest")."""
+    nz, ny, nx = array.shape
     oz, oy, ox = out.shape
-    tx = np.zeros((nz, ny, ox), np.float32)
-    for z in range(nz):
-        for y in range(ny):
+    rx, ry, rz = reach[0], reach[1], reach[2]
+    tz, ty_ = oz + 2 * rz, oy + 2 * ry
+    row = np.empty(ox + 2 * rx, np.float32)
+    tx = np.empty((tz, ty_, ox), np.float32)
+    for z in range(tz):
+        zz = min(max(lo[2] - rz + z, 0), nz - 1)
+        for y in range(ty_):
+            yy = min(max(lo[1] - ry + y, 0), ny - 1)
+            for x in range(ox + 2 * rx):
+                row[x] = np.float32(array[zz, yy, min(max(lo[0] - rx + x, 0), nx - 1)])
+            for x in range(ox):
+                tx[z, y, x] = 0.0
             for o in range(len(wx)):
                 wo = wx[o]
                 for x in range(ox):
-                    tx[z, y, x] += wo * raw[z, y, x + o]
-    ty = np.zeros((nz, oy, ox), np.float32)
-    for z in range(nz):
+                    tx[z, y, x] += wo * row[x + o]
+    ty = np.zeros((tz, oy, ox), np.float32)
+    for z in range(tz):
         for o in range(len(wy)):
             wo = wy[o]
             for y in range(oy):
                 for x in range(ox):
                     ty[z, y, x] += wo * tx[z, y + o, x]
-    for o in range(len(wz)):
-        wo = wz[o]
-        for z in range(oz):
-            for y in range(oy):
+    for z in range(oz):
+        for y in range(oy):
+            for x in range(ox):
+                out[z, y, x] = 0.0
+            for o in range(len(wz)):
+                wo = wz[o]
                 for x in range(ox):
                     out[z, y, x] += wo * ty[z + o, y, x]
 
@@ -246,27 +267,61 @@ def _slab_geometry(s, lo, dims, ids, a, b, t, m, min_gradient, normals, shape, k
 
 
 @kernel
-def _box(ids, a, b):
-    """Index bounding box (lo, hi inclusive) of the voxels a and b of the vertices ``ids``."""
-    lo = np.full(3, 1 << 40, np.int64)
-    hi = np.full(3, -1, np.int64)
-    for q in range(len(ids)):
-        v = ids[q]
-        for c in range(3):
-            lo[c] = min(lo[c], a[v, c], b[v, c])
-            hi[c] = max(hi[c], a[v, c], b[v, c])
-    return lo, hi
+def _columns_geometry(
+    array, order, start, first, last, a, b, t, reach, wx, wy, wz, m, min_gradient,
+    normals, shape, k1, k2, gmag, ok,
+):
+    """:func:`_slab_geometry` of the columns ``first``…``last − 1``: column c's vertices are
+    ``order[start[c]:start[c + 1]]``; each column smooths the box around their stencils."""
+    nz, ny, nx = array.shape
+    dims = np.array([nx, ny, nz], np.int64)
+    lo = np.empty(3, np.int64)
+    hi = np.empty(3, np.int64)
+    for c in range(first, last):
+        if start[c + 1] == start[c]:
+            continue
+        ids = order[start[c] : start[c + 1]]
+        for k in range(3):
+            lo[k], hi[k] = 1 << 40, -1
+        for q in range(len(ids)):
+            v = ids[q]
+            for k in range(3):
+                lo[k] = min(lo[k], a[v, k], b[v, k])
+                hi[k] = max(hi[k], a[v, k], b[v, k])
+        for k in range(3):
+            lo[k] = max(lo[k] - STENCIL, 0)
+            hi[k] = min(hi[k] + STENCIL, dims[k] - 1)
+        box = np.empty((hi[2] - lo[2] + 1, hi[1] - lo[1] + 1, hi[0] - lo[0] + 1), np.float32)
+        _smooth_box(array, lo, reach, wx, wy, wz, box)
+        _slab_geometry(box, lo, dims, ids, a, b, t, m, min_gradient, normals, shape, k1, k2, gmag, ok)
 
 
-def vertex_edges(pts: np.ndarray, dims) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+@kernel
+def _column_keys(a, ny, nx):
+    """The column (slab, then y, then x block) of each vertex's voxel a, and their number."""
+    cy, cx = -(-ny // COLUMN), -(-nx // COLUMN)
+    out = np.empty(a.shape[0], np.int64)
+    for v in range(a.shape[0]):
+        out[v] = ((a[v, 2] // SLAB) * cy + a[v, 1] // COLUMN) * cx + a[v, 0] // COLUMN
+    return out
+
+
+def vertex_edges(pts: np.ndarray, dims) -> tuple[tuple, list]:
     """The grid edge of each vertex ``pts`` (index coordinates): voxels a, b (N, 3) (i, j, k)
-    and the fraction t (N,) from a to b (see :func:`grid_edges`)."""
+    and the fraction t (N,) from a to b (see :func:`grid_edges`), not filled yet, and the
+    packets (callables) that fill them, for the caller's thread pool."""
     n = len(pts)
     a = np.empty((n, 3), np.int64)
     b = np.empty((n, 3), np.int64)
     t = np.empty(n, np.float64)
-    grid_edges(pts, a, b, t, np.asarray(dims, np.int64))
-    return a, b, t
+    dims = np.asarray(dims, np.int64)
+    parts = max(1, min(PACKETS, n // MIN_PACKET))
+    cuts = [round(p * n / parts) for p in range(parts + 1)]
+
+    def packet(lo: int, hi: int):
+        return lambda: grid_edges(pts[lo:hi], a[lo:hi], b[lo:hi], t[lo:hi], dims)
+
+    return (a, b, t), [packet(lo, hi) for lo, hi in zip(cuts[:-1], cuts[1:]) if hi > lo]
 
 
 def vertex_geometry(array, spacing, direction, edges, sigma: float, min_gradient: float, run):
@@ -275,45 +330,33 @@ def vertex_geometry(array, spacing, direction, edges, sigma: float, min_gradient
     (z, y, x).
 
     ``sigma`` is the derivative scale in mm (0: raw central differences); ``run(fn, items)``
-    maps ``fn`` over the slabs (the caller's thread pool). Non-finite voxels within a stencil's
+    maps ``fn`` over the packets of columns (the caller's thread pool). Non-finite voxels within a stencil's
     reach make the vertex invalid.
     """
     nz, ny, nx = array.shape
-    dims = np.array([nx, ny, nz], np.int64)
     a, b, t = edges
     n = len(t)
     weights = [gaussian_weights(sigma / s if sigma > 0 else 0.0) for s in spacing]
     reach = np.array([(len(w) - 1) // 2 for w in weights], np.int64)
-    count = -(-nz // SLAB)
-    order, slab_of = counting_order((a[:, 2] // SLAB).astype(np.int64), count)
-    start = np.searchsorted(slab_of, np.arange(count + 1))
+    count = -(-nz // SLAB) * -(-ny // COLUMN) * -(-nx // COLUMN)
+    order, key = counting_order(_column_keys(a, ny, nx), count)
+    start = np.searchsorted(key, np.arange(count + 1))
     m = world_matrix(spacing, direction)
     normals = np.empty((n, 3), np.float32)
     shape = np.empty((n, 6), np.float32)
     k1, k2, gmag = (np.empty(n, np.float32) for _ in range(3))
     ok = np.empty(n, np.bool_)
+    # packets of whole columns with about equal numbers of vertices
+    parts = max(1, min(PACKETS, n // MIN_PACKET))
+    cuts = np.searchsorted(start, [round(p * n / parts) for p in range(parts + 1)])
+    cuts[0], cuts[-1] = 0, count
+    packets = [(int(p), int(q)) for p, q in zip(cuts[:-1], cuts[1:]) if q > p]
 
-    def slab(index: int) -> None:
-        ids = order[start[index] : start[index + 1]]
-        if not len(ids):
-            return
-        lo, hi = _box(ids, a, b)
-        lo = np.maximum(lo - STENCIL, 0)
-        hi = np.minimum(hi + STENCIL, dims - 1)
-        raw_lo, raw_hi = lo - reach, hi + reach
-        inside_lo, inside_hi = np.maximum(raw_lo, 0), np.minimum(raw_hi, dims - 1)
-        raw = array[
-            inside_lo[2] : inside_hi[2] + 1,
-            inside_lo[1] : inside_hi[1] + 1,
-            inside_lo[0] : inside_hi[0] + 1,
-        ].astype(np.float32)
-        # "nearest" edges: the volume's border voxels repeated over the kernel's reach
-        pad = [(int(inside_lo[c] - raw_lo[c]), int(raw_hi[c] - inside_hi[c])) for c in (2, 1, 0)]
-        if any(p != (0, 0) for p in pad):
-            raw = np.pad(raw, pad, mode="edge")
-        box = np.zeros(tuple(int(x) for x in (hi - lo + 1)[::-1]), np.float32)
-        _smooth_box(raw, weights[0], weights[1], weights[2], box)
-        _slab_geometry(box, lo, dims, ids, a, b, t, m, min_gradient, normals, shape, k1, k2, gmag, ok)
+    def columns(packet: tuple[int, int]) -> None:
+        _columns_geometry(
+            array, order, start, packet[0], packet[1], a, b, t, reach, *weights, m,
+            min_gradient, normals, shape, k1, k2, gmag, ok,
+        )
 
-    run(slab, list(range(count)))
+    run(columns, packets)
     return normals, shape, k1, k2, gmag, ok

@@ -15,6 +15,7 @@ from ..jit import kernel
 __all__ = [
     "valid_faces",
     "face_keys",
+    "take_rows",
     "counting_order",
     "bounds",
     "edges",
@@ -38,15 +39,14 @@ def valid_faces(faces, ok):
 
 
 @kernel
-def face_keys(pts, faces, dims, block, tile):
-    """Sort key of each face: its block of ``block``³ cells, then its tile of ``tile``³ cells
-    within the block, for the grid cell holding its centroid (index coordinates, float32); and
-    the number of keys."""
+def face_keys(pts, faces, dims, block, tile, out):
+    """Sort key of each face into ``out``: its block of ``block``³ cells, then its tile of
+    ``tile``³ cells within the block, for the grid cell holding its centroid (index coordinates,
+    float32); return the number of keys and the blocks per axis."""
     per = block // tile
     nb = np.empty(3, np.int64)
     for c in range(3):
         nb[c] = (dims[c] - 2) // block + 1
-    out = np.empty(faces.shape[0], np.int64)
     three = np.float32(3.0)
     for f in range(faces.shape[0]):
         key_block, key_tile = 0, 0
@@ -56,7 +56,17 @@ def face_keys(pts, faces, dims, block, tile):
             key_block = key_block * nb[c] + cell // block
             key_tile = key_tile * per + (cell % block) // tile
         out[f] = key_block * per**3 + key_tile
-    return out, nb[0] * nb[1] * nb[2] * per**3, nb
+    return nb[0] * nb[1] * nb[2] * per**3, nb
+
+
+@kernel
+def take_rows(src, index, out):
+    """``out[i] = src[index[i]]`` for the rows of 2-D arrays (a gather that releases the GIL,
+    run in packets of ``index``)."""
+    for i in range(len(index)):
+        r = index[i]
+        for j in range(src.shape[1]):
+            out[i, j] = src[r, j]
 
 
 @kernel

@@ -177,12 +177,11 @@ def _sigma_voxels(ratio: float) -> float:
     return MAX_VOXELS
 
 
-def noise_scale(array: np.ndarray, spacing, a: np.ndarray, b: np.ndarray) -> NoiseScale:
-    """The default derivative scale (mm) for the isosurface crossing the grid edges (a, b) of
-    ``array`` (finite values) with voxel ``spacing`` (see the module docstring)."""
+def noise_scale(noise: float, contrast: float, spacing) -> NoiseScale:
+    """The default derivative scale (mm) for a scan of ``noise`` (:func:`noise_level`) whose
+    isosurface has ``contrast`` (:func:`edge_contrast`), with voxel ``spacing`` (see the module
+    docstring)."""
     finest = float(min(spacing))
-    noise = noise_level(array)
-    contrast = edge_contrast(array, a, b)
     if noise <= 0 or contrast <= 0:
         return NoiseScale(finest, noise, contrast)
     return NoiseScale(finest * _sigma_voxels(noise / contrast), noise, contrast)

@@ -28,8 +28,8 @@ from ..errors import FcvrError
 from ..volume import Volume
 from . import derivatives as d
 from . import mesh
-from .noise import NoiseScale, noise_scale
-from .parallel import map_ordered
+from .noise import NoiseScale, edge_contrast, noise_level, noise_scale
+from .parallel import map_ordered, packets
 from .tiles import TILE, Tiles, vertex_owners
 
 __all__ = ["IsoSurface", "build_surface", "BLOCK"]
@@ -232,11 +232,41 @@ def _mesh(array: np.ndarray, iso: float, threads: int) -> tuple[np.ndarray, np.n
     return pts, conn.reshape(-1, 3).astype(np.int32)
 
 
-def _blocks(pts: np.ndarray, faces: np.ndarray, dims) -> tuple[np.ndarray, np.ndarray, Tiles]:
+def _run(threads: int, tasks) -> list:
+    """The results of the callables ``tasks``, run on ``threads`` threads."""
+    return map_ordered(lambda task: task(), list(tasks), threads)
+
+
+def _take(threads: int, x: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """``x[index]`` (rows), gathered in packets on ``threads`` threads."""
+    flat = x.reshape(len(x), -1)
+    out = np.empty((len(index), flat.shape[1]), x.dtype)
+    _run(
+        threads,
+        (
+            lambda lo=lo, hi=hi: mesh.take_rows(flat, index[lo:hi], out[lo:hi])
+            for lo, hi in packets(len(index), threads)
+        ),
+    )
+    return out.reshape((len(index), *x.shape[1:]))
+
+
+def _blocks(
+    pts: np.ndarray, faces: np.ndarray, dims, threads: int
+) -> tuple[np.ndarray, np.ndarray, Tiles]:
     """Stable order of faces by block and, within a block, by tile; the block boundaries and
     the tiles."""
     per = BLOCK // TILE
-    key, n_keys, nb = mesh.face_keys(pts, faces, np.asarray(dims, np.int64), BLOCK, TILE)
+    dims = np.asarray(dims, np.int64)
+    key = np.empty(len(faces), np.int64)
+    parts = packets(len(faces), threads)
+    (n_keys, nb), *_ = _run(
+        threads,
+        (
+            lambda lo=lo, hi=hi: mesh.face_keys(pts, faces[lo:hi], dims, BLOCK, TILE, key[lo:hi])
+            for lo, hi in parts
+        ),
+    )
     order, key = mesh.counting_order(key, int(n_keys))
     tile_first = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
     block_key, local_key = np.divmod(key[tile_first], per**3)
@@ -280,11 +310,16 @@ def build_surface(
         return IsoSurface.empty(f"the volume has no isosurface at {iso:g}")
     lo, hi = volume.value_range
     min_gradient = 1e-6 * (hi - lo) / max(volume.spacing)
-    grid_edges = d.vertex_edges(pts, volume.dimensions)
+    # the noise level (of the volume) beside the vertices' grid edges (of the mesh)
+    grid_edges, edge_packets = d.vertex_edges(pts, volume.dimensions)
     noise = None
     if sigma is None:
-        noise = noise_scale(finite, volume.spacing, grid_edges[0], grid_edges[1])
+        level, *_ = _run(threads, [lambda: noise_level(finite), *edge_packets])
+        contrast = edge_contrast(finite, grid_edges[0], grid_edges[1])
+        noise = noise_scale(level, contrast, volume.spacing)
         sigma = noise.sigma
+    else:
+        _run(threads, edge_packets)
     del finite
     sigma = float(sigma)
     normals, shape, k1, k2, gmag, valid = d.vertex_geometry(
@@ -295,34 +330,35 @@ def build_surface(
     faces = mesh.valid_faces(faces, valid)
     if len(faces) == 0:
         return IsoSurface.empty(f"the isosurface at {iso:g} has no defined normal")
-    order, start, tiles = _blocks(pts, faces, volume.dimensions)
-    faces, used = mesh.renumber(faces[order], len(pts))
+    order, start, tiles = _blocks(pts, faces, volume.dimensions, threads)
+    faces, used = mesh.renumber(_take(threads, faces, order), len(pts))
+    del order
+    # the per-vertex arrays in the new numbering, side by side
+    pts, normals, shape, k1, k2, gmag = _run(
+        threads, (lambda x=x: _take(1, x, used) for x in (pts, normals, shape, k1, k2, gmag))
+    )
     points = mesh.to_world(
-        pts[used], np.asarray(volume.origin, float), np.asarray(volume.spacing, float),
+        pts, np.asarray(volume.origin, float), np.asarray(volume.spacing, float),
         np.asarray(volume.direction, float),
     )
     del pts
     feature = float(np.linalg.norm(np.ptp(points, axis=0)) / 2) or 1.0
-    normals, shape, k1, k2, gmag = (x[used] for x in (normals, shape, k1, k2, gmag))
-
-    def bounded():
-        return mesh.bounds(points, normals, faces, start), mesh.bounds(
-            points, normals, faces, tiles.start
-        )
 
     def median() -> float:
         return float(np.median(gmag)) or 1.0
 
-    # the independent passes side by side (each is one sequential kernel or numpy call)
-    tasks = (
-        bounded,
-        lambda: mesh.edges(faces, len(points)),
-        lambda: vertex_owners(faces, tiles.start, len(points)),
-        median,
-        lambda: mesh.hyperbolic_faces(faces, k1, k2),
-    )
-    (block_bounds, tile_bounds), edge_table, owners, gmed, sfaces = map_ordered(
-        lambda task: task(), tasks, threads
+    # the independent passes side by side (each is one sequential kernel or numpy call), the
+    # longest (the edge table) first
+    edge_table, block_bounds, tile_bounds, owners, gmed, sfaces = _run(
+        threads,
+        (
+            lambda: mesh.edges(faces, len(points)),
+            lambda: mesh.bounds(points, normals, faces, start),
+            lambda: mesh.bounds(points, normals, faces, tiles.start),
+            lambda: vertex_owners(faces, tiles.start, len(points)),
+            median,
+            lambda: mesh.hyperbolic_faces(faces, k1, k2),
+        ),
     )
     edges, face_edges, edge_faces = edge_table
     cone_axis, cone_cos, center, radius = block_bounds

@@ -12,6 +12,9 @@ import time
 
 __all__ = ["warm_up"]
 
+#: voxel types of the scans the loaders return (CT int16, MR uint16/float32, classic uint8, ...),
+#: besides the float32 torus
+SCAN_DTYPES = ("int16", "uint16", "uint8", "int32", "float64")
 _WARM = threading.Lock()
 _warm_seconds: list[float] = []
 
@@ -45,4 +48,9 @@ def _compile_all() -> float:
     ex.extract(Camera(azimuth=30, elevation=20))
     ex.extract(Camera(azimuth=32, elevation=20), mode="interactive")
     ex.extract(Camera(azimuth=32, elevation=20, parallel=True))
+    # the kernels that read the voxels themselves (noise level, smoothing) are compiled per
+    # voxel type: the types scans come in
+    for dtype in SCAN_DTYPES:
+        scaled = np.clip(40 * field + 100, 0, 250).astype(dtype)
+        LineExtractor(Volume.from_array(scaled, order="xyz"), 100.0, threads=1).surface  # noqa: B018 (builds the stage)
     return time.perf_counter() - t0
