@@ -205,6 +205,7 @@ def _scaling(data) -> Table:
                 "stage 1 thread s": stage[1][0],
                 "stage 2 threads s": stage[2][0],
                 "stage speed-up": stage[1][0] / stage[2][0],
+                "stage CPU 1/2 threads s": "/".join(f"{stage[t][1]:.2f}" for t in (1, 2)),
                 "view 1 thread ms": 1000 * view[1][0] / n,
                 "view 2 threads ms": 1000 * view[2][0] / n,
                 "view CPU 1/2 threads ms": "/".join(f"{1000 * view[t][1] / n:.1f}" for t in (1, 2)),
@@ -389,23 +390,33 @@ def run(quick: bool = False) -> SuiteResult:
     if not quick and head.exists():
         small.append(("ct-head", load(head), 500.0))
     reference = _reference(small)
+    cleanup_table, images = _cleanup(data)
     load_after = os.getloadavg()
     full = [r for r in stages.rows if r["dataset"] == FULL_CT]
+    full_scaling = [r for r in scaling.rows if r["dataset"] == FULL_CT]
     summary = (
-        f"Full-size chest CT ({full[0]['faces'] / 1e6:.2f} M faces): view-independent "
-        f"{full[0]['view-indep. s']:.2f} s, isovalue change to first lines "
-        f"{full[0]['iso → first lines s']:.2f} s, per view (both kinds, full) "
+        f"Full-size chest CT ({full[0]['faces'] / 1e6:.2f} M faces, σ {full[0]['σ mm']:.2f} mm "
+        f"from the noise level): view-independent {full[0]['view-indep. s']:.2f} s "
+        f"({full_scaling[0]['stage speed-up']:.2f}× from 1 to 2 threads), isovalue change to "
+        f"first lines {full[0]['iso → first lines s']:.2f} s, per view (both kinds, full) "
         f"{full[0]['both ms']:.0f} ms, "
         f"{full[0]['faces visited %']:.0f} % of the faces visited"
         if full
         else "Quick run (no full-size CT)"
+    )
+    kept = {r["dataset"]: r for r in cleanup_table.rows}
+    summary += ". Suggestive-contour clean-up: " + ", ".join(
+        f"{name} {row['suggestive length kept %']:.0f} % of the length kept"
+        if name.startswith("torus")
+        else f"{name} {row[f'< {SHORT_PX:g} px removed %']:.0f} % of the polylines < "
+        f"{SHORT_PX:g} px removed"
+        for name, row in kept.items()
     )
     summary += (
         f". Machine load (1-min average, other users included) {load_before[0]:.1f} at the start,"
         f" {load_after[0]:.1f} at the end, on {os.cpu_count()} CPUs; the run took "
         f"{(time.perf_counter() - started) / 60:.1f} min"
     )
-    cleanup_table, images = _cleanup(data)
     tables = [stages, scaling, compile_table, interactive, reference, cleanup_table]
     return SuiteResult("lines", summary, tables, [plot], images)
 
