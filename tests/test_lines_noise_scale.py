@@ -109,3 +109,16 @@ def test_the_default_sigma_cleans_up_suggestive_contours_on_a_noisy_shape():
     kinds_fixed = np.asarray(fixed.extract(camera, min_length=0).cell_data["kind"])
     assert (kinds_auto == SUGGESTIVE).sum() <= 0.4 * (kinds_fixed == SUGGESTIVE).sum()
     assert (kinds_auto != SUGGESTIVE).sum() >= 2  # the torus's silhouette loops
+
+
+def test_a_volume_thinner_than_the_high_pass_keeps_one_voxel():
+    """Three slices (the least line extraction takes) are too thin for the 5-voxel high-pass:
+    no estimate, σ one voxel, lines as before."""
+    rng = np.random.default_rng(5)
+    z, y, x = np.mgrid[0:3, 0:40, 0:40].astype(np.float32)
+    ball = 100 * (12 - np.hypot(x - 19.5, y - 19.5)) + rng.normal(0, 5, x.shape)
+    volume = Volume(ball.astype(np.float32), spacing=(0.5, 0.5, 2.0))
+    assert N.noise_level(volume.array) == 0.0
+    ex = LineExtractor(volume, 0.0)
+    assert ex.surface.sigma == 0.5 and len(ex.surface.faces) > 0
+    assert ex.extract(Camera(azimuth=30, elevation=20), kinds="contours").n_lines >= 1

@@ -126,7 +126,10 @@ def _high_pass_samples(array, stride, k):
 def noise_level(array: np.ndarray) -> float:
     """Robust standard deviation (data units) of the white noise in ``array`` (z, y, x, at least
     3 samples along every axis; finite): see the module docstring, step 1. 0 when no sample
-    lies in a region that is neither flat nor an edge."""
+    lies in a region that is neither flat nor an edge, or the volume is thinner than the
+    high-pass (2·DILATION + 1 samples)."""
+    if min(array.shape) < 2 * DILATION + 1:
+        return 0.0
     n = array.size
     stride = max(1, math.ceil((n / SAMPLES) ** (1 / 3)))
     r, grad, flat = _high_pass_samples(array, stride, DILATION)
