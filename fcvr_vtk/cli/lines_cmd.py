@@ -23,7 +23,7 @@ from ..scene import Focus, Lines, SceneCamera
 from .output import check_output, write_output
 from .report import add_report_arguments, input_record
 from .source import add_source_arguments, load_source, source_path
-from .values import number, scene_value
+from .values import CAMERA_ANGLE_FLAGS, add_field_flags, number, scene_value
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
@@ -32,20 +32,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument(
         "--iso", type=scene_value(Focus, "iso"), metavar="V", help="isovalue (default: the preset's)"
     )
-    p.add_argument(
-        "--azimuth",
-        type=scene_value(SceneCamera, "azimuth"),
-        default=0.0,
-        metavar="A",
-        help="degrees about the superior axis",
-    )
-    p.add_argument(
-        "--elevation",
-        type=scene_value(SceneCamera, "elevation"),
-        default=0.0,
-        metavar="E",
-        help="degrees towards the head",
-    )
+    add_field_flags(p, CAMERA_ANGLE_FLAGS, {"--azimuth": 0.0, "--elevation": 0.0})
     p.add_argument("--zoom", type=scene_value(SceneCamera, "zoom"), default=1.0, metavar="Z")
     p.add_argument("--parallel", action="store_true", help="parallel projection")
     p.add_argument(
@@ -57,19 +44,15 @@ def add_parser(sub) -> argparse.ArgumentParser:
         help=f"line kinds: {', '.join(KINDS)} (default: both)",
     )
     p.add_argument("--mode", choices=MODES, default="full")
-    p.add_argument(
-        "--min-angle",
-        type=scene_value(Lines, "min_angle_deg"),
-        default=MIN_ANGLE_DEG,
-        metavar="DEG",
-        help="suggestive contours: least angle between view and surface (θ_c)",
-    )
-    p.add_argument(
-        "--min-strength",
-        type=scene_value(Lines, "min_strength"),
-        default=MIN_STRENGTH,
-        metavar="S",
-        help="suggestive contours: least D_w κ_r · ℓ², ℓ = half the box diagonal (t_d)",
+    add_field_flags(
+        p,
+        (
+            ("--min-angle", Lines, "min_angle_deg", "DEG",
+             "suggestive contours: least angle between view and surface (θ_c)"),
+            ("--min-strength", Lines, "min_strength", "S",
+             "suggestive contours: least D_w κ_r · ℓ², ℓ = half the box diagonal (t_d)"),
+        ),
+        {"--min-angle": MIN_ANGLE_DEG, "--min-strength": MIN_STRENGTH},
     )
     p.add_argument(
         "--sigma",

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from ..errors import FcvrError
 from ..initial_scene import initial_scene
-from ..scene import SHADING_MODELS, Adaptive, Focus, Sampling, Scene, SceneCamera
+from ..scene import SHADING_MODELS, Adaptive, Focus, Sampling, Scene
 from ..styles import apply_style, describe_style, style_names
 from ..export import OUTPUT_SUFFIXES, check_turntable_output
 from .lighting_args import add_lighting_arguments, apply_lighting
@@ -21,29 +21,22 @@ from .progress import terminal_progress
 from .region_args import add_region_arguments, apply_region
 from .report import add_report_arguments, input_record
 from .source import add_source_arguments, load_source, source_path
-from .values import scene_value
+from .values import CAMERA_ANGLE_FLAGS, FieldFlag, add_field_flags, scene_value
 
 #: final-image renders timed for the report's median (after the first, compiling one)
 TIMED_FRAMES = 3
 
 log = logging.getLogger(__name__)
 
-#: flags that set one scene field as given: flag, scene section class, field, metavar, help
-_FieldFlag = tuple[str, type, str, str, str]
-_VIEW_FLAGS: tuple[_FieldFlag, ...] = (
-    ("--azimuth", SceneCamera, "azimuth", "A", "degrees about the superior axis"),
-    ("--elevation", SceneCamera, "elevation", "E", "degrees towards the head"),
+#: the flags that set one scene field as given
+_VIEW_FLAGS: tuple[FieldFlag, ...] = (
+    *CAMERA_ANGLE_FLAGS,
     ("--step", Sampling, "step", "S", "ray step in voxels"),
 )
-_ADAPTIVE_FLAGS: tuple[_FieldFlag, ...] = (
+_ADAPTIVE_FLAGS: tuple[FieldFlag, ...] = (
     ("--ratio", Adaptive, "ratio", "R", "adaptive: high / low rate (>= 2)"),
     ("--dilation", Adaptive, "dilation", "K", "adaptive: k x k dilation (0, 3, 5...)"),
 )
-
-
-def _add_field_flags(p: argparse.ArgumentParser, flags: tuple[_FieldFlag, ...]) -> None:
-    for flag, section, field, metavar, text in flags:
-        p.add_argument(flag, type=scene_value(section, field), metavar=metavar, help=text)
 
 
 def _apply_field_flags(args: argparse.Namespace, scene: Scene) -> None:
@@ -72,7 +65,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
         default=(512, 512),
         help="image size in pixels",
     )
-    _add_field_flags(p, _VIEW_FLAGS)
+    add_field_flags(p, _VIEW_FLAGS)
     p.add_argument(
         "--lines", metavar="KINDS", help="line drawings over the image: contours,suggestive"
     )
@@ -83,7 +76,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
         "one of the same view, sampled from its importance map; the report gets the "
         "detected / corrected / missed statistics against that frame",
     )
-    _add_field_flags(p, _ADAPTIVE_FLAGS)
+    add_field_flags(p, _ADAPTIVE_FLAGS)
     p.add_argument(
         "--diagnostics",
         type=Path,

@@ -7,6 +7,8 @@ the same field) accept exactly the same values::
 
     p.add_argument("--zoom", type=scene_value(SceneCamera, "zoom"), default=1.0)
     p.add_argument("--sigma", type=number(lo=0.0))
+
+Several such flags at once come from a table (:data:`FieldFlag`, :func:`add_field_flags`).
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from collections.abc import Callable
 from typing import Any
 
 from ..errors import SceneError
+from ..scene import SceneCamera
 
 
 def _parse(text: str, integer: bool) -> int | float:
@@ -61,3 +64,31 @@ def scene_value(section: type, name: str) -> Callable[[str], Any]:
             raise argparse.ArgumentTypeError(str(exc)) from None
 
     return parse
+
+
+#: a flag that sets one scene field: flag, scene section class, field name, metavar, help
+FieldFlag = tuple[str, type, str, str, str]
+
+#: the view's angles, as ``fcvr render`` and ``fcvr lines`` take them
+CAMERA_ANGLE_FLAGS: tuple[FieldFlag, ...] = (
+    ("--azimuth", SceneCamera, "azimuth", "A", "degrees about the superior axis"),
+    ("--elevation", SceneCamera, "elevation", "E", "degrees towards the head"),
+)
+
+
+def add_field_flags(
+    p: argparse.ArgumentParser | argparse._ArgumentGroup,
+    flags: tuple[FieldFlag, ...],
+    defaults: dict[str, Any] | None = None,
+) -> None:
+    """Add each flag of ``flags`` with :func:`scene_value`'s check; ``defaults`` maps a flag to
+    its default (otherwise None: the scene's own value stands)."""
+    defaults = defaults or {}
+    for flag, section, name, metavar, text in flags:
+        p.add_argument(
+            flag,
+            type=scene_value(section, name),
+            default=defaults.get(flag),
+            metavar=metavar,
+            help=text,
+        )
