@@ -2,12 +2,12 @@
 background) and a turntable (PNG sequence, MP4 or GIF) with a progress bar and cancel.
 
 Both render the scene offscreen with :mod:`fcvr_vtk.export` from the view as the mouse left it
-(so the picture has the scene's style and lines at any size, not the window's pixels). The
-turntable runs wholly on a worker thread (:class:`~fcvr_app.worker.Task`): its offscreen window
-is made, rendered into and encoded from there (an EGL context of its own, beside the view's on
-the GUI thread; VTK's render and the encoder release the GIL), so the GUI thread only moves the
-progress dialog — one frame of a large scan costs seconds on a machine without a GPU. Cancel
-stops it at the next frame and removes what was written.
+(so the picture has the scene's style and lines at any size, not the window's pixels). Both run
+wholly on a worker thread (:class:`~fcvr_app.worker.Task`): their offscreen window is made,
+rendered into and encoded from there (an EGL context of its own, beside the view's on the GUI
+thread; VTK's render and the encoder release the GIL), so the GUI thread only moves the
+turntable's progress dialog — one frame of a large scan costs seconds on a machine without a GPU. The
+turntable's Cancel stops it at the next frame and removes what was written.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from PySide6 import QtCore, QtGui, QtWidgets
 import fcvr_vtk
 from fcvr_vtk.camera import from_vtk_camera
 from fcvr_vtk.errors import FcvrError
-from fcvr_vtk.export import Turntable, check_turntable_output, save_screenshot
+from fcvr_vtk.export import Turntable, check_screenshot_output, check_turntable_output, save_screenshot
 from fcvr_vtk.scene import Scene
 
 from .worker import Task
@@ -89,20 +89,36 @@ def _window_size(plotter) -> tuple[int, int]:
     return max(int(w), 16), max(int(h), 16)
 
 
-def export_screenshot(parent, volume: fcvr_vtk.Volume, scene: Scene, plotter) -> Path | None:
-    """Ask for the options, then write the screenshot; errors are shown, not raised."""
+def export_screenshot(parent, volume: fcvr_vtk.Volume, scene: Scene, plotter) -> Task | None:
+    """Ask for the options, then render and write the screenshot on a worker (its own
+    offscreen window, as the turntable; the GUI thread stays free); returns the running task
+    (``finished(path)``), None when the user cancelled or the name was refused. Errors are
+    shown, not raised."""
     options = ExportOptions(parent, "Export screenshot", _window_size(plotter), turntable=False)
     if options.exec() != QtWidgets.QDialog.DialogCode.Accepted:
         return None
+    path, size, transparent = Path(options.path.text()), options.size_, options.transparent.isChecked()
     try:
-        with _busy():
-            return save_screenshot(
-                volume, scene, Path(options.path.text()), options.size_,
-                view=_view_of(plotter), transparent=options.transparent.isChecked(),
-            )
+        check_screenshot_output(path)
     except FcvrError as exc:
         QtWidgets.QMessageBox.warning(parent, "Export screenshot", str(exc))
         return None
+    shown, view = scene.copy(), _view_of(plotter)
+    task = Task(
+        lambda _report: save_screenshot(volume, shown, path, size, view=view, transparent=transparent),
+        parent,
+    )
+    QtWidgets.QApplication.setOverrideCursor(QtCore.Qt.CursorShape.BusyCursor)
+
+    def done(message: str | None = None) -> None:
+        QtWidgets.QApplication.restoreOverrideCursor()
+        if message is not None:
+            QtWidgets.QMessageBox.warning(parent, "Export screenshot", message)
+
+    task.finished.connect(lambda _path: done())
+    task.failed.connect(done)
+    task.start()
+    return task
 
 
 def export_turntable(parent, volume: fcvr_vtk.Volume, scene: Scene, plotter) -> TurntableRun | None:
@@ -121,14 +137,6 @@ def export_turntable(parent, volume: fcvr_vtk.Volume, scene: Scene, plotter) -> 
         return None
     run.start()
     return run
-
-
-class _busy:
-    def __enter__(self) -> None:
-        QtWidgets.QApplication.setOverrideCursor(QtCore.Qt.CursorShape.WaitCursor)
-
-    def __exit__(self, *exc) -> None:
-        QtWidgets.QApplication.restoreOverrideCursor()
 
 
 class TurntableRun(QtCore.QObject):

@@ -37,7 +37,7 @@ from .volume import Volume
 
 __all__ = [
     "VIDEO_SUFFIXES", "OUTPUT_SUFFIXES", "turntable_views", "straight_alpha", "SceneImages",
-    "save_screenshot", "Turntable", "check_turntable_output",
+    "save_screenshot", "check_screenshot_output", "Turntable", "check_turntable_output",
 ]
 
 VIDEO_SUFFIXES = (".mp4", ".gif")
@@ -146,6 +146,12 @@ def _write_png(path: Path, image: np.ndarray) -> None:
     write_png(path, image)
 
 
+def check_screenshot_output(path: Path) -> None:
+    """Refuse, before anything renders, a screenshot name that is no PNG."""
+    if path.suffix.lower() != ".png":
+        raise FcvrError(f"a screenshot is a PNG: give a name ending in .png, got {path.name}")
+
+
 def save_screenshot(
     volume: Volume,
     scene: Scene,
@@ -157,8 +163,7 @@ def save_screenshot(
 ) -> Path:
     """Render ``scene`` at ``size`` (from ``view``, default its camera) and write it as PNG."""
     path = Path(path)
-    if path.suffix.lower() != ".png":
-        raise FcvrError(f"a screenshot is a PNG: give a name ending in .png, got {path.name}")
+    check_screenshot_output(path)
     with SceneImages(volume, scene, size) as images:
         image = images.image(view, transparent)
     tmp = _hidden(path, ".png")

@@ -302,7 +302,10 @@ def test_screenshot_export_writes_the_chosen_size(window, qtbot, tmp_path, monke
         return QtWidgets.QDialog.DialogCode.Accepted
 
     monkeypatch.setattr(ed.ExportOptions, "exec", accept)
-    path = ed.export_screenshot(window, window.volume, window.scene, window.view)
+    task = ed.export_screenshot(window, window.volume, window.scene, window.view)
+    assert task is not None and task.thread is not None  # rendered on a worker
+    path = tmp_path / "shot.png"
+    qtbot.waitUntil(path.exists, timeout=60_000)  # written atomically: there means complete
     import imageio.v2 as imageio
 
     image = imageio.imread(path)
