@@ -20,6 +20,8 @@ stencil repeats them too; Canny leaves the outermost pixel ring edge-free, as sc
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .blur import blur_difference, gaussian
@@ -73,7 +75,8 @@ def _luma(rgb, weights, out):
 
 
 @parallel_kernel
-def _sobel(img, gy, gx):
+def _sobel(img, gy, gx, mag):
+    """Eq 3.2's gradient (edge pixels repeated) and its magnitude, in one pass."""
     h, w = img.shape
     for y in prange(h):
         y0 = max(y - 1, 0)
@@ -87,21 +90,23 @@ def _sobel(img, gy, gx):
             gy[y, x] = (img[y1, x0] + 2.0 * img[y1, x] + img[y1, x1]) - (
                 img[y0, x0] + 2.0 * img[y0, x] + img[y0, x1]
             )
+            mag[y, x] = math.hypot(gx[y, x], gy[y, x])
 
 
-def _gradient(img: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _gradient(img: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The Sobel gradient's y and x components and its magnitude (float32 (H, W) each)."""
     src = np.ascontiguousarray(img, dtype=np.float32)
     gy = np.empty_like(src)
     gx = np.empty_like(src)
-    _sobel(src, gy, gx)
-    return gy, gx
+    mag = np.empty_like(src)
+    _sobel(src, gy, gx, mag)
+    return gy, gx, mag
 
 
 def sobel_magnitude(image: np.ndarray) -> np.ndarray:
     """``sqrt(Sx² + Sy²)`` of a grey image (float32 (H, W)); Eq 3.2's kernels, edge pixels
     repeated past the border."""
-    gy, gx = _gradient(image)
-    return np.hypot(gy, gx)
+    return _gradient(image)[2]
 
 
 def sobel_edges(image: np.ndarray, threshold: float = 0.5) -> np.ndarray:
@@ -214,8 +219,7 @@ def canny(
             f"{high_threshold}"
         )
     smooth = gaussian(image, sigma, border="renormalised")
-    gy, gx = _gradient(smooth)
-    mag = np.hypot(gy, gx)
+    gy, gx, mag = _gradient(smooth)
     nms = np.empty_like(mag)
     _suppress(gy, gx, mag, np.float32(low_threshold), nms)
     if not hysteresis:
