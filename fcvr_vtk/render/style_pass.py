@@ -12,9 +12,10 @@ camera and viewport, in layers between the main renderer (layer 0) and the line 
    copy of the scan, one shader) redraws it as the focus-diffuse layer over the final pass's
    depth buffer, which it keeps: its rays start just before the focus depth the final pass
    left (``fc_startNearDepth``, ``focus_dec.glsl``; the seek through a saturated context is on
-   for edge styles, so that depth is there wherever the focus lies), so the pass costs a few
-   samples per ray instead of a second march (Sobel: 2.05-2.14x the unstyled frame at 512² ->
-   1.23-1.33x, 1.10x at 1024²; docs/npr.md); for the order lines-under-context another renderer draws the context in
+   for edge styles, so that depth is there wherever the focus lies). Measured at the end of
+   session 4, that start almost never triggers and the rays march from the box entry (correct,
+   and cheap: the pass skips context samples; Sobel 1.17-1.20x the unstyled frame at 1024²);
+   see docs/npr.md before relying on it. For the order lines-under-context another renderer draws the context in
    front of the focus; each ``StartEvent`` sets the layer uniforms and its ``EndEvent`` reads
    the buffer back and restores them;
 3. layer 2: an empty renderer that keeps the buffers; at its ``EndEvent`` the styled frame
