@@ -13,6 +13,12 @@ def ball_volume(n: int = 32, spacing=(1.0, 1.0, 1.0)):
     return Volume((1000 - 60 * np.sqrt((g**2).sum(0))).astype(np.float32), spacing=spacing, modality="CT")
 
 
+def view_frame(window) -> np.ndarray:
+    """The 3-D view drawn now, as a float RGB(A) array."""
+    window.view.render()
+    return window.view.screenshot(return_img=True).astype(float)
+
+
 def shown_window(qtbot, volume=None, size=(800, 600)):
     """A :class:`~fcvr_app.window.MainWindow` on ``volume`` (default: the ball), shown."""
     from fcvr_app.window import MainWindow

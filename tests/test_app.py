@@ -9,6 +9,8 @@ import sys
 import numpy as np
 import pytest
 
+from app_fixtures import view_frame
+
 pytestmark = pytest.mark.gui
 
 if not os.environ.get("DISPLAY"):
@@ -37,13 +39,8 @@ def window(qtbot, sample_volume):
     return w
 
 
-def _frame(window) -> np.ndarray:
-    window.view.render()
-    return window.view.screenshot(return_img=True).astype(float)
-
-
 def test_window_shows_the_scan_and_the_slider_changes_it(window):
-    first = _frame(window)
+    first = view_frame(window)
     assert first.std() > 10, "the view looks blank"
     background = np.all(first < 8, axis=-1)
     assert background.mean() < 0.95, "almost nothing but background is drawn"
@@ -52,7 +49,7 @@ def test_window_shows_the_scan_and_the_slider_changes_it(window):
     slider = window.panel("Focus").iso.slider
     slider.setValue(slider.value() + 150)
     assert window.scene.focus.iso > iso_before, "the slider did not edit the scene"
-    second = _frame(window)
+    second = view_frame(window)
     assert np.abs(second - first).mean() > 1.0, "moving the isovalue slider changed nothing"
 
 
@@ -207,11 +204,11 @@ def test_lighting_toggles_and_sliders_edit_the_scene_live(window):
     uniforms: they re-render without a rebuild. The panel follows console changes."""
     panel = window.panel("Lighting")
     fcv = window.handle.focus_context
-    first = _frame(window)
+    first = view_frame(window)
     panel.shadows.setChecked(True)
     panel.ao.setChecked(True)
     assert window.scene.lighting.shadows and window.scene.lighting.ao
-    lit = _frame(window)
+    lit = view_frame(window)
     assert np.abs(lit - first).mean() > 0.2, "shadows and occlusion changed nothing"
     builds = fcv.shader_builds
     panel.left.slider.setValue(panel.left.slider.value() - 200)  # the light swings right
@@ -220,7 +217,7 @@ def test_lighting_toggles_and_sliders_edit_the_scene_live(window):
     assert window.scene.lighting.shadow_transition == 10
     panel.darkening.slider.setValue(1000)
     assert window.scene.lighting.ao_darkening == 1.0
-    moved = _frame(window)
+    moved = view_frame(window)
     assert fcv.shader_builds == builds, "a lighting slider rebuilt the shader"
     assert np.abs(moved - lit).mean() > 0.2, "moving the light changed nothing"
     window.scene.lighting.shadows = False  # from the console
@@ -324,12 +321,12 @@ def test_lines_of_a_large_surface_are_extracted_off_the_gui_thread(window, qtbot
 def test_the_style_chooser_styles_the_view(window):
     """Two styles chosen in the window give different frames (every frame is styled)."""
     window.panel("Lines & styles").style.setCurrentText("No style")
-    plain = _frame(window)
+    plain = view_frame(window)
     window.panel("Lines & styles").style.setCurrentText("Canny")
     assert window.scene.style.edges == "canny" and window.scene.style.name == "Canny"
-    canny = _frame(window)
+    canny = view_frame(window)
     window.panel("Lines & styles").style.setCurrentText("Saturation variation")
-    grey = _frame(window)
+    grey = view_frame(window)
     changed = lambda a, b: np.mean(np.abs(a - b).max(axis=-1) > 24)  # noqa: E731
     assert changed(plain, canny) > 0.005 and changed(canny, grey) > 0.005
     # lines are drawn darker than the surface they mark

@@ -15,11 +15,7 @@ if not os.environ.get("DISPLAY"):
 
 
 from test_app import sample_volume, window  # noqa: E402, F401  (the window fixtures)
-
-
-def _frame(window) -> np.ndarray:
-    window.view.render()
-    return window.view.screenshot(return_img=True).astype(float)
+from app_fixtures import view_frame  # noqa: E402
 
 
 def _changed(a: np.ndarray, b: np.ndarray) -> float:
@@ -30,11 +26,11 @@ def _changed(a: np.ndarray, b: np.ndarray) -> float:
 def test_focus_panel_isovalue_slider_field_and_histogram(window, qtbot):
     panel = window.panel("Focus")
     fcv = window.handle.focus_context
-    first = _frame(window)
+    first = view_frame(window)
     builds = fcv.shader_builds
     panel.iso.slider.setValue(panel.iso.slider.value() + 150)
     assert window.scene.focus.iso > 300
-    moved = _frame(window)
+    moved = view_frame(window)
     assert fcv.shader_builds == builds, "the isovalue slider rebuilt the shader"
     assert _changed(first, moved) > 0.01
     assert panel.field.value() == pytest.approx(window.scene.focus.iso, abs=0.05)
@@ -73,20 +69,20 @@ def test_focus_histogram_click_sets_the_isovalue(window, qtbot):
 
 def test_context_preset_and_shift_change_the_image(window, qtbot):
     panel = window.panel("Context")
-    first = _frame(window)
+    first = view_frame(window)
     window.scene.context.desaturation = 0.1  # switches the desaturation code in (a rebuild)
-    _frame(window)
+    view_frame(window)
     builds = window.handle.focus_context.shader_builds
     panel.form.widget("context", "desaturation").slider.setValue(1000)  # then a uniform
     assert window.scene.context.desaturation == 1.0
-    grey = _frame(window)
+    grey = view_frame(window)
     assert window.handle.focus_context.shader_builds == builds, "desaturation rebuilt the shader"
     saturation = lambda im: float(np.mean(im.max(-1) - im.min(-1)))  # noqa: E731
     assert saturation(grey) < 0.8 * saturation(first), "the context kept its colours"
     window.scene.context.desaturation = 0.0
     panel.preset.setCurrentText("ct-skin")
     assert window.scene.focus.iso == -400.0
-    skin = _frame(window)
+    skin = view_frame(window)
     assert _changed(first, skin) > 0.05, "the ct-skin preset changed nothing"
     before = window.scene.context.opacity_points
     panel.shift.set_value(0.0)
@@ -123,10 +119,10 @@ def test_transfer_function_edits_keep_the_compiled_shader_program(window, qtbot)
     window.docks["Context"].raise_()
     editor = panel.editor
     qtbot.waitExposed(editor)
-    frames = [_frame(window)]
+    frames = [view_frame(window)]
     colors = window.scene.context.color_points
     window.scene.context.color_points = tuple((v, 1.0, 0.1, 0.1) for v, *_ in colors)  # all red
-    frames.append(_frame(window))
+    frames.append(view_frame(window))
     points = window.scene.context.opacity_points
     i = max(range(len(points)), key=lambda k: points[k][1])  # the most opaque point
     at = lambda v, a: QtCore.QPoint(round(float(editor.to_x(v))), round(float(editor.to_y(a / editor.top))))  # noqa: E731
@@ -135,9 +131,9 @@ def test_transfer_function_edits_keep_the_compiled_shader_program(window, qtbot)
     qtbot.mouseMove(editor, pos=at(points[i][0], editor.top))
     qtbot.mouseRelease(editor, Left, pos=at(points[i][0], editor.top))
     assert window.scene.context.opacity_points[i][1] > 1.2 * points[i][1]
-    frames.append(_frame(window))
+    frames.append(view_frame(window))
     panel.shift.slider.setValue(panel.shift.slider.value() + 100)
-    frames.append(_frame(window))
+    frames.append(view_frame(window))
     fcv.mapper.RemoveObserver(tag)
     assert len(set(programs)) == 1, "a transfer-function edit compiled a new shader program"
     changes = [float(np.abs(a - b).mean()) for a, b in zip(frames, frames[1:])]
@@ -181,10 +177,10 @@ def test_transfer_editor_mouse_edits(window, qtbot):
 
 def test_styles_panel_style_and_parameters(window, qtbot):
     panel = window.panel("Lines & styles")
-    plain = _frame(window)
+    plain = view_frame(window)
     panel.style.setCurrentText("Canny")
     assert window.scene.style.edges == "canny"
-    canny = _frame(window)
+    canny = view_frame(window)
     assert _changed(plain, canny) > 0.005, "the Canny style changed nothing"
     form = panel.form
     assert form.widget("style", "canny_low").isVisibleTo(panel)
@@ -211,8 +207,8 @@ def test_performance_panel_settings_and_readout(window, qtbot):
     assert window.scene.adaptive.enabled and form.widget("adaptive", "ratio").isEnabled()
     form.widget("adaptive", "dilation").setCurrentText("3")
     assert window.scene.adaptive.dilation == 3
-    _frame(window)
-    _frame(window)  # the second frame samples the first one's importance map
+    view_frame(window)
+    view_frame(window)  # the second frame samples the first one's importance map
     facts = panel.readout.last
     assert facts is not None and facts.seconds > 0 and facts.resolution == 1.0
     assert facts.step == window.scene.sampling.step
@@ -220,9 +216,9 @@ def test_performance_panel_settings_and_readout(window, qtbot):
     assert 0.0 < facts.important < 1.0 and facts.important == pytest.approx(important.mean())
     qtbot.waitUntil(lambda: "important pixels" in panel.label.text(), timeout=2000)
     assert "ms" in panel.label.text() and "resolution 100 %" in panel.label.text()
-    before = _frame(window)
+    before = view_frame(window)
     panel.show_rate.setChecked(True)  # the diagnostic view
-    assert _changed(before, _frame(window)) > 0.05
+    assert _changed(before, view_frame(window)) > 0.05
     assert panel.state.text().startswith("Still frame")
 
 
@@ -230,11 +226,11 @@ def test_console_command_changes_scene_view_and_slider(window, qtbot):
     panel, console = window.panel("Focus"), window.panel("Python console")
     assert {"scene", "volume", "plotter", "handle", "fc", "pv", "np"} <= set(console.namespace)
     window.scene.focus.iso = 150.0
-    first = _frame(window)
+    first = view_frame(window)
     console.execute("scene.focus.iso = 300")
     qtbot.waitUntil(lambda: window.scene.focus.iso == 300.0, timeout=5000)
     assert panel.field.value() == 300.0 and abs(panel.iso.value() - 300.0) < 5
-    assert _changed(first, _frame(window)) > 0.01
+    assert _changed(first, view_frame(window)) > 0.01
     console.execute("n = plotter.add_mesh(pv.Sphere(radius=30, center=volume.center), color='red')")
     qtbot.waitUntil(lambda: "n" in console.namespace, timeout=5000)
     assert window.view.renderer.GetActors().GetNumberOfItems() >= 1

@@ -11,17 +11,12 @@ import sys
 import numpy as np
 import pytest
 
-from app_fixtures import shown_window
+from app_fixtures import shown_window, view_frame
 
 pytestmark = pytest.mark.gui
 
 if not os.environ.get("DISPLAY"):
     pytest.skip("needs an X display (make test runs under Xvfb)", allow_module_level=True)
-
-
-def _frame(window) -> np.ndarray:
-    window.view.render()
-    return window.view.screenshot(return_img=True).astype(float)
 
 
 @pytest.fixture
@@ -52,7 +47,7 @@ def test_a_saved_session_restores_the_same_picture(opened, qtbot, tmp_path):
     camera.Elevation(15)  # the mouse moved the view: the session keeps it
     window.docks["Lighting"].setFloating(True)
     saved_scene = window.scene.to_dict()
-    before = _frame(window)
+    before = view_frame(window)
     path = tmp_path / "s.fcvr.json"
     assert sessions.save(window, path)
     assert not [p for p in tmp_path.iterdir() if "partial" in p.name]
@@ -62,14 +57,14 @@ def test_a_saved_session_restores_the_same_picture(opened, qtbot, tmp_path):
     window.scene.focus.iso = 300.0
     camera.Azimuth(-80)
     window.reset_layout()
-    changed = _frame(window)  # another picture (the layout reset may resize the view too)
+    changed = view_frame(window)  # another picture (the layout reset may resize the view too)
     assert changed.shape != before.shape or np.abs(changed - before).mean() > 2
 
     sessions.open_session(window, path)
     qtbot.waitUntil(lambda: not window.opener.busy, timeout=20_000)
     assert window.scene.to_dict() == saved_scene
     assert window.docks["Lighting"].isFloating()
-    after = _frame(window)
+    after = view_frame(window)
     assert np.abs(after - before).mean() < 1.0, "the session did not restore the picture"
 
 
@@ -188,7 +183,7 @@ def test_a_mouse_rotation_is_written_back_to_the_scene_camera_and_a_session_keep
     np.testing.assert_allclose(said.view_up, moved.view_up, atol=1e-9)
     np.testing.assert_allclose(from_vtk_camera(camera).position, moved.position, atol=1e-6)
     assert abs(window.scene.camera.roll) > 1 and window.panel("Python console").namespace["scene"] is window.scene
-    before = _frame(window)
+    before = view_frame(window)
     path = tmp_path / "turned.fcvr.json"
     assert sessions.save(window, path)
     data = json.loads(path.read_text())
@@ -198,7 +193,7 @@ def test_a_mouse_rotation_is_written_back_to_the_scene_camera_and_a_session_keep
     other = shown_window(qtbot, size=(1000, 700))
     sessions.open_session(other, path)
     qtbot.waitUntil(lambda: other.source is not None and not other.opener.busy, timeout=20_000)
-    after = _frame(other)
+    after = view_frame(other)
     assert after.shape == before.shape
     assert np.abs(after - before).mean() < 1.0, "the session did not restore the turned view"
 
@@ -231,10 +226,10 @@ def test_a_scan_folder_named_after_the_patient_stays_out_of_the_session_by_defau
     text = json.dumps(data).lower()
     assert "doe" not in text and "jane" not in text and "8775123" not in text
     assert data["data"]["path"] is None and data["data"]["series_uid"]
-    before = _frame(window)
+    before = view_frame(window)
 
     other = shown_window(qtbot, size=(400, 300))
     sessions.open_session(other, path, locate=lambda: folder)
     qtbot.waitUntil(lambda: other.source is not None and not other.opener.busy, timeout=30_000)
     assert other.volume.metadata["series_uid"] == data["data"]["series_uid"]
-    assert np.abs(_frame(other) - before).mean() < 1.0
+    assert np.abs(view_frame(other) - before).mean() < 1.0
