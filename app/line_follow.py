@@ -25,10 +25,9 @@ from __future__ import annotations
 
 import threading
 
-import numpy as np
 from PySide6 import QtCore
 
-from fcvr_vtk.camera import Camera, ViewGeometry
+from fcvr_vtk.camera import Camera, from_vtk_camera
 from fcvr_vtk.lines import LineExtractor
 from fcvr_vtk.lines.warmup import warm_up
 from fcvr_vtk.region import cut_scene_lines
@@ -224,14 +223,5 @@ def _snapshot(camera):
     the camera: a ``vtkCamera`` as a :class:`~fcvr_vtk.camera.ViewGeometry`, a scene camera as a
     :class:`~fcvr_vtk.camera.Camera` (framed on the volume by the extractor)."""
     if hasattr(camera, "GetPosition"):
-        return ViewGeometry(
-            position=np.asarray(camera.GetPosition(), float),
-            focal_point=np.asarray(camera.GetFocalPoint(), float),
-            view_up=np.asarray(camera.GetViewUp(), float),
-            view_angle=float(camera.GetViewAngle()),
-            parallel_scale=float(camera.GetParallelScale()),
-            parallel=bool(camera.GetParallelProjection()),
-        )
-    return Camera(
-        camera.azimuth, camera.elevation, camera.zoom, camera.parallel, camera.frame, camera.roll
-    )
+        return from_vtk_camera(camera)
+    return Camera.of(camera)

@@ -72,6 +72,12 @@ class Camera:
         self.parallel = bool(self.parallel)
         self.frame = check_frame(self.frame)
 
+    @classmethod
+    def of(cls, camera) -> Camera:
+        """A copy of any object with a camera's fields (such as ``scene.camera``); the fields it
+        lacks take their defaults."""
+        return cls(**{f.name: getattr(camera, f.name, f.default) for f in dataclasses.fields(cls)})
+
 
 def check_frame(frame) -> tuple:
     """``()`` or four finite numbers (x, y, z, radius > 0), as a tuple; ValueError otherwise."""

@@ -69,3 +69,19 @@ def test_a_degenerate_view_is_refused():
     view = view_geometry(Camera(), np.zeros(3), 10.0)
     with pytest.raises(ValueError, match="distinct"):
         camera_of_view(type(view)(**{**view.__dict__, "position": view.focal_point}))
+
+
+def test_a_scene_camera_is_copied_with_every_field():
+    """Camera.of keeps the framing and the roll of ``scene.camera`` (the line follower once
+    dropped the framing and worked the lines out for another eye)."""
+    from fcvr_vtk.scene import Scene
+
+    scene = Scene()
+    scene.camera.azimuth, scene.camera.elevation, scene.camera.zoom = 30.0, -12.0, 2.5
+    scene.camera.parallel, scene.camera.roll = True, 17.0
+    scene.camera.frame = (1.0, -2.0, 3.0, 40.0)
+    copy = Camera.of(scene.camera)
+    assert (copy.azimuth, copy.elevation, copy.zoom, copy.parallel, copy.roll) == (
+        30.0, -12.0, 2.5, True, 17.0)
+    assert copy.frame == (1.0, -2.0, 3.0, 40.0)
+    _same_view(_view_of(copy), _view_of(Camera(30.0, -12.0, 2.5, True, (1.0, -2.0, 3.0, 40.0), 17.0)))

@@ -45,13 +45,7 @@ def eye_of(camera, volume: Volume) -> Eye:
         position, focal, parallel = camera.position, camera.focal_point, camera.parallel
     elif hasattr(camera, "azimuth") and hasattr(camera, "elevation"):
         if not isinstance(camera, Camera):
-            camera = Camera(
-                camera.azimuth,
-                camera.elevation,
-                getattr(camera, "zoom", 1.0),
-                getattr(camera, "parallel", False),
-                getattr(camera, "frame", ()),
-            )
+            camera = Camera.of(camera)
         view = volume_view(camera, volume)
         position, focal, parallel = view.position, view.focal_point, view.parallel
     else:
