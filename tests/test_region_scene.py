@@ -191,16 +191,7 @@ def test_cut_lines_keeps_the_runs_inside_with_their_data() -> None:
 def test_region_and_clip_round_trip_through_a_session_file(tmp_path) -> None:
     from fcvr_vtk.session import Session, read_session, write_session
 
-    scene = Scene()
-    scene.region.kind = "box"
-    scene.region.center = (12.5, -40.0, 7.0)
-    scene.region.size = (30.0, 20.0, 10.0)
-    scene.region.falloff = 2.5
-    scene.region.context_opacity = 0.3
-    scene.clip.crop = True
-    scene.clip.crop_center = (1.0, 2.0, 3.0)
-    scene.clip.crop_size = (80.0, 90.0, 100.0)
-    scene.clip.planes = [(0.0, 0.0, 5.0, 0.0, 0.0, 1.0), (1.0, 0.0, 0.0, -1.0, 0.5, 0.0)]
+    scene = _edited_scene()
     path = tmp_path / "plan.fcvr.json"
     write_session(path, Session(scene=scene))
     back = read_session(path).scene
