@@ -8,10 +8,10 @@ a sign holds one segment between two of them.
 
 A view evaluates n·v and κ_r once at each vertex of the face clusters (tiles) it visits —
 never for the whole surface — so it costs what the clusters it visits cost (the face-cluster
-hierarchy, :func:`.view.cluster_visibility`, decides which): :func:`vertex_values` over the
-visited tiles (each vertex once, by the tile that owns it or, when that one is skipped, by the
-tiles that use it), then :func:`face_segments`, where each visited face reads its three signs,
-for both kinds in one pass.
+hierarchy, :func:`.view.cluster_visibility`, decides which). :func:`tile_segments` walks the
+visited tiles once: each evaluates its vertices (each vertex once, by the tile that owns it or,
+when that one is skipped, by the tiles that use it), and only a tile whose vertices do not all
+share a sign reads its faces' signs, for both kinds at once.
 
 A crossing point is identified by its mesh edge, so the two triangles sharing an edge produce the
 same node and chaining is exact. Segments are oriented with φ ≥ 0 on their left (triangles are
@@ -29,8 +29,8 @@ import numpy as np
 
 from ..jit import inline, kernel
 
-__all__ = ["CONTOUR", "SUGGESTIVE", "W2_MIN", "FACING", "NEAR", "RADIAL", "vertex_values",
-           "face_segments", "number", "node_segments", "contour_nodes", "suggestive_nodes", "kept"]
+__all__ = ["CONTOUR", "SUGGESTIVE", "W2_MIN", "FACING", "NEAR", "RADIAL", "tile_segments",
+           "number", "node_segments", "contour_nodes", "suggestive_nodes", "kept"]
 
 CONTOUR, SUGGESTIVE = 0, 1
 #: |w|² below which the view is along the normal and the radial direction is undefined
@@ -123,35 +123,6 @@ def _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, flags, values)
     flags[v] = (nd >= 0) * FACING | near * NEAR | (kr >= 0) * RADIAL
 
 
-@kernel
-def vertex_values(tiles, visited, own_start, foreign_start, foreign, foreign_owner, points,
-                  normals, shape, k1, k2, e, sp, near_min, with_radial, flags, values):
-    """The per-vertex values of a view at every vertex of ``tiles``, each once: the tile's own
-    run of vertices, then those of its foreign vertices whose owner tile is not ``visited`` (a
-    visited owner evaluates them itself). The sign of n·v (``flags``), and ``with_radial`` all
-    the flags and κ_r (:func:`_evaluate`). Two threads may write the same foreign vertex, with
-    the same value; faces read the values only after every thread is done
-    (:func:`face_segments`), so the result does not depend on the threads."""
-    for q in range(len(tiles)):
-        t = tiles[q]
-        # the branch outside the loops: around the inlined _evaluate, inside them, it made the
-        # loop ~5× slower (measured; jit.py, pitfalls)
-        if with_radial:
-            for v in range(own_start[t], own_start[t + 1]):
-                _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, flags, values)
-            for i in range(foreign_start[t], foreign_start[t + 1]):
-                if not visited[foreign_owner[i]]:
-                    _evaluate(points, normals, shape, k1, k2, foreign[i], e, sp, near_min, flags,
-                              values)
-        else:
-            for v in range(own_start[t], own_start[t + 1]):
-                flags[v] = facing_sign(points, normals, v, e, sp) >= 0
-            for i in range(foreign_start[t], foreign_start[t + 1]):
-                if not visited[foreign_owner[i]]:
-                    v = foreign[i]
-                    flags[v] = facing_sign(points, normals, v, e, sp) >= 0
-
-
 @inline
 def _code(fa, fb, fc, bit):
     """Sign pattern (1 bit per vertex) of the flag ``bit`` at a face's three vertices."""
@@ -159,21 +130,57 @@ def _code(fa, fb, fc, bit):
 
 
 @kernel
-def face_segments(tiles, contour_on, suggestive_on, tile_start, candidate, faces, face_edges,
-                  points, flags, values, c_start, c_end, c_face, s_start, s_end, s_face,
-                  s_gradient):
-    """Oriented segments of n·v = 0 on the faces of the ``tiles`` that are ``contour_on``, and
-    of κ_r = 0 on the ``candidate`` faces of those that are ``suggestive_on`` and have a vertex
-    with n·v ≥ the near bound (the cheap front-facing pre-test; the exact test is at the
-    crossing points), from the flags of :func:`vertex_values`, in one pass over the faces.
-    Writes the start and end edges and the face of each segment, and of each suggestive one its
-    triangle's A ∇κ_r and A (:func:`_face_gradient`); returns how many of each kind."""
+def tile_segments(tiles, visited, contour_on, suggestive_on, own_start, foreign_start, foreign,
+                  foreign_owner, tile_start, candidate, faces, face_edges, points, normals, shape,
+                  k1, k2, e, sp, near_min, with_radial, flags, values, c_start, c_end, c_face,
+                  s_start, s_end, s_face, s_gradient):
+    """Oriented segments of n·v = 0 on the faces of the ``tiles`` (increasing) that are
+    ``contour_on``, and of κ_r = 0 on the ``candidate`` faces of those that are
+    ``suggestive_on`` and have a vertex with n·v ≥ ``near_min`` (the cheap front-facing
+    pre-test; the exact test is at the crossing points), in one pass tile by tile.
+
+    A tile first evaluates its vertices' values (the sign of n·v in ``flags``, and
+    ``with_radial`` all the flags and κ_r, :func:`_evaluate`), each once: its own run, then
+    those of its foreign vertices whose owner (always an earlier tile) this call does not
+    evaluate — an owner that is not ``visited`` or lies before ``tiles[0]``, in another call,
+    which may run on another thread and write the same vertex with the same value. Then only a
+    tile whose vertices do not all share the sign of n·v (of κ_r) can hold a contour
+    (suggestive) segment, so only such a tile reads its faces' signs. Writes the start and end
+    edges and the face of each segment, and of each suggestive one its triangle's A ∇κ_r and A
+    (:func:`_face_gradient`); returns how many of each kind. The output over a run of tiles is
+    the concatenation of the outputs over any split of it."""
     nc = ns = 0
-    # the writes are spelled out: an inlined helper taking arrays, inside a branch, made this
-    # loop ~10× slower (measured; jit.py, pitfalls)
+    first = tiles[0] if len(tiles) else 0
     for q in range(len(tiles)):
         t = tiles[q]
-        contour, suggestive = contour_on[t], suggestive_on[t]
+        some, every = 0, 0xFF
+        # the branch outside the loops: around the inlined _evaluate, inside them, it made the
+        # loop ~5× slower (measured; jit.py, pitfalls)
+        if with_radial:
+            for v in range(own_start[t], own_start[t + 1]):
+                _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, flags, values)
+                some, every = some | flags[v], every & flags[v]
+            for i in range(foreign_start[t], foreign_start[t + 1]):
+                v, owner = foreign[i], foreign_owner[i]
+                if owner < first or not visited[owner]:
+                    _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, flags, values)
+                some, every = some | flags[v], every & flags[v]
+        else:
+            for v in range(own_start[t], own_start[t + 1]):
+                flags[v] = facing_sign(points, normals, v, e, sp) >= 0
+                some, every = some | flags[v], every & flags[v]
+            for i in range(foreign_start[t], foreign_start[t + 1]):
+                v, owner = foreign[i], foreign_owner[i]
+                if owner < first or not visited[owner]:
+                    flags[v] = facing_sign(points, normals, v, e, sp) >= 0
+                some, every = some | flags[v], every & flags[v]
+        mixed = some & ~every
+        contour = contour_on[t] and mixed & FACING != 0
+        suggestive = suggestive_on[t] and mixed & RADIAL != 0 and some & NEAR != 0
+        if not (contour or suggestive):
+            continue
+        # the writes are spelled out: an inlined helper taking arrays, inside a branch, made
+        # this loop ~10× slower (measured; jit.py, pitfalls)
         for f in range(tile_start[t], tile_start[t + 1]):
             fa, fb, fc = flags[faces[f, 0]], flags[faces[f, 1]], flags[faces[f, 2]]
             code = _code(fa, fb, fc, FACING)
@@ -303,14 +310,14 @@ def _row(gradient, i):
 @kernel
 def _unsegmented_gradient(faces, f, points, normals, shape, k1, k2, e, sp, values, known):
     """A ∇κ_r and A of a triangle that carries no suggestive segment, from the κ_r of
-    :func:`vertex_values` if it is ``known`` there, else computed (a called kernel, not inlined:
+    :func:`tile_segments` if it is ``known`` there, else computed (a called kernel, not inlined:
     the path is rare, and a branch around inlined array code slows the caller's loop down)."""
     phi = np.empty(3, np.float32)
     for i in range(3):
         v = faces[f, i]
         phi[i] = values[v] if known else np.float32(radial(points, normals, shape, k1, k2, v, e, sp))
     gx, gy, gz, area = _face_gradient(faces, f, points, phi[0], phi[1], phi[2])
-    # rounded as the segments' are (:func:`face_segments`)
+    # rounded as the segments' are (:func:`tile_segments`)
     return (np.float64(np.float32(gx)), np.float64(np.float32(gy)), np.float64(np.float32(gz)),
             np.float64(np.float32(area)))
 
@@ -326,9 +333,9 @@ def suggestive_nodes(edges, edge_faces, faces, node_edge, node_from, node_to, se
     D_ŵ κ_r is the area-weighted mean gradient of the linear κ_r over the two triangles of the
     crossed edge, along ŵ = w/|w|; 0 where both are degenerate. It is computed only at the points
     that pass the angle test (the others are dropped whatever their strength; theirs is left 0).
-    A triangle's A ∇κ_r is its segment's (``segment_gradient``, from :func:`face_segments`) when
+    A triangle's A ∇κ_r is its segment's (``segment_gradient``, from :func:`tile_segments`) when
     it carries the segment starting (``node_from``) or ending (``node_to``) at the node; else
-    (a triangle the front pre-test dropped) it is computed here, from :func:`vertex_values`'
+    (a triangle the front pre-test dropped) it is computed here, from :func:`tile_segments`'
     κ_r where it computed one this view (on the faces of ``visited`` tiles) or the same
     computation. Every node lies on a segment's triangle, so κ_r at the edge's ends is known.
     """

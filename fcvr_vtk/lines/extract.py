@@ -236,26 +236,19 @@ class LineExtractor:
         parts = _split_ids(union, weight, threads)
         with_radial = "suggestive" in selected
 
-        def evaluate(part):
-            crossings.vertex_values(
-                part, visited, surface.tile_own_start, surface.tile_foreign_start,
-                surface.tile_foreign, surface.tile_foreign_owner, surface.points,
-                surface.normals, surface.shape, surface.k1, surface.k2, *view, near_min,
-                with_radial, scratch.flags, scratch.kr,
-            )
-
         def segments(part):
             nc, ns = int(face_count.take(part).sum()), int(candidate_count.take(part).sum())
             c = [np.empty(nc, np.int32) for _ in range(3)]
             s = [np.empty(ns, np.int32) for _ in range(3)] + [np.empty((ns, 4), np.float32)]
-            nc, ns = crossings.face_segments(
-                part, contour_on, suggestive_on, surface.tiles.start, scratch.candidate,
-                surface.faces, surface.face_edges, surface.points, scratch.flags, scratch.kr,
-                *c, *s,
+            nc, ns = crossings.tile_segments(
+                part, visited, contour_on, suggestive_on, surface.tile_own_start,
+                surface.tile_foreign_start, surface.tile_foreign, surface.tile_foreign_owner,
+                surface.tiles.start, scratch.candidate, surface.faces, surface.face_edges,
+                surface.points, surface.normals, surface.shape, surface.k1, surface.k2, *view,
+                near_min, with_radial, scratch.flags, scratch.kr, *c, *s,
             )
             return [x[:nc] for x in c] + [_NO_GRADIENT], [x[:ns] for x in s]
 
-        map_ordered(evaluate, parts, threads)  # every value, before any face reads one
         found = list(zip(*map_ordered(segments, parts, threads))) or [[], []]
         found = {k: found[i] for i, k in enumerate(KINDS) if k in selected}
 
