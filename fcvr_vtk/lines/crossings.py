@@ -62,22 +62,6 @@ def toward_eye(points, v, e, sp):
 
 
 @inline
-def facing_sign(points, normals, v, e, sp):
-    """n·d, of the sign of n·v at vertex ``v``."""
-    x, y, z = toward_eye(points, v, e, sp)
-    return normals[v, 0] * x + normals[v, 1] * y + normals[v, 2] * z
-
-
-@inline
-def facing(points, normals, v, e, sp):
-    """n·v at vertex ``v``."""
-    x, y, z = toward_eye(points, v, e, sp)
-    return (normals[v, 0] * x + normals[v, 1] * y + normals[v, 2] * z) / math.sqrt(
-        x * x + y * y + z * z
-    )
-
-
-@inline
 def _radial_at(x, y, z, nx, ny, nz, nd, shape, k1, k2, v):
     """κ_r at vertex ``v`` of normal n, d = (x, y, z) towards the eye and nd = n·d (see
     :func:`radial`)."""
@@ -111,16 +95,26 @@ FACING, NEAR, RADIAL = 1, 2, 4
 
 
 @inline
-def _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, flags, values):
-    """The flags of vertex ``v`` (sign of n·v, n·v ≥ ``near_min``, sign of κ_r) and κ_r
-    (float32): one pass over the vertex's data."""
+def _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, flags, facings, values):
+    """The flags of vertex ``v`` (sign of n·v, n·v ≥ ``near_min``, sign of κ_r), n·v (float64)
+    and κ_r (float32): one pass over the vertex's data."""
     x, y, z = toward_eye(points, v, e, sp)
     nx, ny, nz = normals[v, 0], normals[v, 1], normals[v, 2]
     nd = nx * x + ny * y + nz * z
-    near = nd / math.sqrt(x * x + y * y + z * z) >= near_min
+    nv = nd / math.sqrt(x * x + y * y + z * z)
+    facings[v] = nv
     kr = np.float32(_radial_at(x, y, z, nx, ny, nz, nd, shape, k1, k2, v))
     values[v] = kr
-    flags[v] = (nd >= 0) * FACING | near * NEAR | (kr >= 0) * RADIAL
+    flags[v] = (nd >= 0) * FACING | (nv >= near_min) * NEAR | (kr >= 0) * RADIAL
+
+
+@inline
+def _evaluate_facing(points, normals, v, e, sp, flags, facings):
+    """The sign of n·v at vertex ``v`` (``flags``) and n·v: :func:`_evaluate` without κ_r."""
+    x, y, z = toward_eye(points, v, e, sp)
+    nd = normals[v, 0] * x + normals[v, 1] * y + normals[v, 2] * z
+    facings[v] = nd / math.sqrt(x * x + y * y + z * z)
+    flags[v] = nd >= 0
 
 
 @inline
@@ -132,14 +126,14 @@ def _code(fa, fb, fc, bit):
 @kernel
 def tile_segments(tiles, visited, contour_on, suggestive_on, own_start, foreign_start, foreign,
                   foreign_owner, tile_start, candidate, faces, face_edges, points, normals, shape,
-                  k1, k2, e, sp, near_min, with_radial, flags, values, c_start, c_end, c_face,
-                  s_start, s_end, s_face, s_gradient):
+                  k1, k2, e, sp, near_min, with_radial, flags, facings, values, c_start, c_end,
+                  c_face, s_start, s_end, s_face, s_gradient):
     """Oriented segments of n·v = 0 on the faces of the ``tiles`` (increasing) that are
     ``contour_on``, and of κ_r = 0 on the ``candidate`` faces of those that are
     ``suggestive_on`` and have a vertex with n·v ≥ ``near_min`` (the cheap front-facing
     pre-test; the exact test is at the crossing points), in one pass tile by tile.
 
-    A tile first evaluates its vertices' values (the sign of n·v in ``flags``, and
+    A tile first evaluates its vertices' values (n·v and its sign in ``flags``, and
     ``with_radial`` all the flags and κ_r, :func:`_evaluate`), each once: its own run, then
     those of its foreign vertices whose owner (always an earlier tile) this call does not
     evaluate — an owner that is not ``visited`` or lies before ``tiles[0]``, in another call,
@@ -158,21 +152,23 @@ def tile_segments(tiles, visited, contour_on, suggestive_on, own_start, foreign_
         # loop ~5× slower (measured; jit.py, pitfalls)
         if with_radial:
             for v in range(own_start[t], own_start[t + 1]):
-                _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, flags, values)
+                _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, flags, facings,
+                          values)
                 some, every = some | flags[v], every & flags[v]
             for i in range(foreign_start[t], foreign_start[t + 1]):
                 v, owner = foreign[i], foreign_owner[i]
                 if owner < first or not visited[owner]:
-                    _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, flags, values)
+                    _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, flags,
+                              facings, values)
                 some, every = some | flags[v], every & flags[v]
         else:
             for v in range(own_start[t], own_start[t + 1]):
-                flags[v] = facing_sign(points, normals, v, e, sp) >= 0
+                _evaluate_facing(points, normals, v, e, sp, flags, facings)
                 some, every = some | flags[v], every & flags[v]
             for i in range(foreign_start[t], foreign_start[t + 1]):
                 v, owner = foreign[i], foreign_owner[i]
                 if owner < first or not visited[owner]:
-                    flags[v] = facing_sign(points, normals, v, e, sp) >= 0
+                    _evaluate_facing(points, normals, v, e, sp, flags, facings)
                 some, every = some | flags[v], every & flags[v]
         mixed = some & ~every
         contour = contour_on[t] and mixed & FACING != 0
@@ -248,13 +244,14 @@ def _fraction(pa, pb):
 
 
 @kernel
-def contour_nodes(edges, node_edge, lo, hi, points, normals, gradient, gradient_median, e, sp, out_points, out_strength):
-    """Crossing points of n·v = 0 on nodes [lo, hi) and their strength, |∇f| relative to its
-    median on the surface."""
+def contour_nodes(edges, node_edge, lo, hi, points, facings, gradient, gradient_median,
+                  out_points, out_strength):
+    """Crossing points of n·v = 0 on nodes [lo, hi), from n·v at the edges' ends
+    (``facings``, :func:`tile_segments`), and their strength, |∇f| relative to its median on
+    the surface."""
     for k in range(lo, hi):
         a, b = edges[node_edge[k], 0], edges[node_edge[k], 1]
-        t = _fraction(facing(points, normals, a, e, sp),
-                      facing(points, normals, b, e, sp))
+        t = _fraction(facings[a], facings[b])
         for c in range(3):
             out_points[k, c] = points[a, c] + t * (points[b, c] - points[a, c])
         out_strength[k] = (gradient[a] + t * (gradient[b] - gradient[a])) / gradient_median

@@ -245,7 +245,7 @@ class LineExtractor:
                 surface.tile_foreign_start, surface.tile_foreign, surface.tile_foreign_owner,
                 surface.tiles.start, scratch.candidate, surface.faces, surface.face_edges,
                 surface.points, surface.normals, surface.shape, surface.k1, surface.k2, *view,
-                near_min, with_radial, scratch.flags, scratch.kr, *c, *s,
+                near_min, with_radial, scratch.flags, scratch.facing, scratch.kr, *c, *s,
             )
             return [x[:nc] for x in c] + [_NO_GRADIENT], [x[:ns] for x in s]
 
@@ -312,8 +312,8 @@ class LineExtractor:
             points, strength, ok = out[kind]
             if kind == "contours":
                 crossings.contour_nodes(
-                    surface.edges, node_edge, lo, hi, surface.points, surface.normals,
-                    surface.gradient, surface.gradient_median, *view, points, strength,
+                    surface.edges, node_edge, lo, hi, surface.points, self._scratch.facing,
+                    surface.gradient, surface.gradient_median, points, strength,
                 )
             else:
                 crossings.suggestive_nodes(
@@ -329,8 +329,10 @@ class LineExtractor:
 
     def _select(self, surface: IsoSurface, eye: Eye, kinds, mode: str) -> dict[str, np.ndarray]:
         """The tiles (bool per tile) each kind searches: those the face-cluster hierarchy cannot
-        rule out; in interactive mode only those around the previous frame's lines."""
+        rule out (for suggestive contours, of those with candidate faces); in interactive mode
+        only those around the previous frame's lines."""
         contour_tiles, front_tiles = cluster_visibility(surface, *_view(eye))
+        front_tiles &= np.diff(surface.suggestive_tile_start) > 0
         turn = _turn_deg(self._previous_eye, eye)
         out = {}
         for kind in kinds:
@@ -349,13 +351,14 @@ _NO_GRADIENT = np.zeros((0, 4), np.float32)
 
 class _Scratch:
     """Per-view work arrays of one extractor, allocated once: flag bytes
-    (:data:`.crossings.FACING` …) and κ_r (float32) per vertex, the candidate faces of
+    (:data:`.crossings.FACING` …), n·v (float64) and κ_r (float32) per vertex, the candidate faces of
     suggestive contours as one byte per face, and per kind one int32 per mesh edge for
     :func:`.crossings.number` (left all −1 after each use), so that both kinds are numbered
     side by side."""
 
     def __init__(self, surface: IsoSurface) -> None:
         self.flags = np.zeros(len(surface.points), np.uint8)
+        self.facing = np.zeros(len(surface.points), np.float64)
         self.kr = np.zeros(len(surface.points), np.float32)
         self.candidate = np.zeros(len(surface.faces), np.uint8)
         self.candidate[surface.suggestive_faces] = 1
