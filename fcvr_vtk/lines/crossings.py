@@ -53,25 +53,30 @@ _LEAVE, _ENTER = _side_tables()
 
 
 @inline
-def toward_eye(points, v, e, sp):
+def toward_eye(p3, v, e, sp):
     """A vector d from vertex ``v`` towards the eye, not normalised: d = e − sp · p, with
     (e, sp) = (eye position, 1) in perspective and (−view direction, 0) in a parallel projection
     (no branch: the compiler vectorises the callers). The signs below need no square root, and
-    n·v = n·d / |d|."""
-    return e[0] - sp * points[v, 0], e[1] - sp * points[v, 1], e[2] - sp * points[v, 2]
+    n·v = n·d / |d|.
+
+    The per-vertex helpers take the (N, k) vertex arrays flattened (``points.reshape(-1)``,
+    row v at ``k * v``): with a constant row length the compiler vectorises the loops over a
+    tile's vertices, which it does not for 2-D indexing (measured: 15 → 11 ns a vertex)."""
+    return e[0] - sp * p3[3 * v], e[1] - sp * p3[3 * v + 1], e[2] - sp * p3[3 * v + 2]
 
 
 @inline
-def _radial_at(x, y, z, nx, ny, nz, nd, shape, k1, k2, v):
+def _radial_at(x, y, z, nx, ny, nz, nd, s6, k1, k2, v):
     """κ_r at vertex ``v`` of normal n, d = (x, y, z) towards the eye and nd = n·d (see
-    :func:`radial`)."""
+    :func:`radial`; ``s6``: the shape tensors, flattened)."""
     wx, wy, wz = x - nd * nx, y - nd * ny, z - nd * nz
     ww = wx * wx + wy * wy + wz * wz
+    r = 6 * v
     wsw = (
-        shape[v, 0] * wx * wx
-        + shape[v, 1] * wy * wy
-        + shape[v, 2] * wz * wz
-        + 2 * (shape[v, 3] * wx * wy + shape[v, 4] * wx * wz + shape[v, 5] * wy * wz)
+        s6[r] * wx * wx
+        + s6[r + 1] * wy * wy
+        + s6[r + 2] * wz * wz
+        + 2 * (s6[r + 3] * wx * wy + s6[r + 4] * wx * wz + s6[r + 5] * wy * wz)
     )
     defined = ww > W2_MIN * (x * x + y * y + z * z)
     # one return: an early return in a numba-inlined helper costs its callers ~50 ns a call
@@ -79,15 +84,15 @@ def _radial_at(x, y, z, nx, ny, nz, nd, shape, k1, k2, v):
 
 
 @inline
-def radial(points, normals, shape, k1, k2, v, e, sp):
+def radial(p3, n3, s6, k1, k2, v, e, sp):
     """κ_r = wᵀ S w / |w|² at vertex ``v`` (w = v − (n·v) n, the same with d for v); where the
     view is along the normal the radial direction is undefined and κ_r is the mean curvature, a
     value between κ2 and κ1 like any κ_r, so that it creates no crossing on a face that could
-    not have one."""
-    x, y, z = toward_eye(points, v, e, sp)
-    nx, ny, nz = normals[v, 0], normals[v, 1], normals[v, 2]
+    not have one. Flattened vertex arrays (:func:`toward_eye`)."""
+    x, y, z = toward_eye(p3, v, e, sp)
+    nx, ny, nz = n3[3 * v], n3[3 * v + 1], n3[3 * v + 2]
     nd = nx * x + ny * y + nz * z
-    return _radial_at(x, y, z, nx, ny, nz, nd, shape, k1, k2, v)
+    return _radial_at(x, y, z, nx, ny, nz, nd, s6, k1, k2, v)
 
 
 #: bits of the per-vertex flags of a view: n·v ≥ 0, n·v ≥ the near bound, κ_r ≥ 0
@@ -95,24 +100,24 @@ FACING, NEAR, RADIAL = 1, 2, 4
 
 
 @inline
-def _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, flags, facings, values):
+def _evaluate(p3, n3, s6, k1, k2, v, e, sp, near_min, flags, facings, values):
     """The flags of vertex ``v`` (sign of n·v, n·v ≥ ``near_min``, sign of κ_r), n·v (float64)
-    and κ_r (float32): one pass over the vertex's data."""
-    x, y, z = toward_eye(points, v, e, sp)
-    nx, ny, nz = normals[v, 0], normals[v, 1], normals[v, 2]
+    and κ_r (float32): one pass over the vertex's data (flattened, :func:`toward_eye`)."""
+    x, y, z = toward_eye(p3, v, e, sp)
+    nx, ny, nz = n3[3 * v], n3[3 * v + 1], n3[3 * v + 2]
     nd = nx * x + ny * y + nz * z
     nv = nd / math.sqrt(x * x + y * y + z * z)
     facings[v] = nv
-    kr = np.float32(_radial_at(x, y, z, nx, ny, nz, nd, shape, k1, k2, v))
+    kr = np.float32(_radial_at(x, y, z, nx, ny, nz, nd, s6, k1, k2, v))
     values[v] = kr
     flags[v] = (nd >= 0) * FACING | (nv >= near_min) * NEAR | (kr >= 0) * RADIAL
 
 
 @inline
-def _evaluate_facing(points, normals, v, e, sp, flags, facings):
+def _evaluate_facing(p3, n3, v, e, sp, flags, facings):
     """The sign of n·v at vertex ``v`` (``flags``) and n·v: :func:`_evaluate` without κ_r."""
-    x, y, z = toward_eye(points, v, e, sp)
-    nd = normals[v, 0] * x + normals[v, 1] * y + normals[v, 2] * z
+    x, y, z = toward_eye(p3, v, e, sp)
+    nd = n3[3 * v] * x + n3[3 * v + 1] * y + n3[3 * v + 2] * z
     facings[v] = nd / math.sqrt(x * x + y * y + z * z)
     flags[v] = nd >= 0
 
@@ -145,6 +150,7 @@ def tile_segments(tiles, visited, contour_on, suggestive_on, own_start, foreign_
     the concatenation of the outputs over any split of it."""
     nc = ns = 0
     first = tiles[0] if len(tiles) else 0
+    p3, n3, s6 = points.reshape(-1), normals.reshape(-1), shape.reshape(-1)
     for q in range(len(tiles)):
         t = tiles[q]
         some, every = 0, 0xFF
@@ -152,23 +158,21 @@ def tile_segments(tiles, visited, contour_on, suggestive_on, own_start, foreign_
         # loop ~5× slower (measured; jit.py, pitfalls)
         if with_radial:
             for v in range(own_start[t], own_start[t + 1]):
-                _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, flags, facings,
-                          values)
+                _evaluate(p3, n3, s6, k1, k2, v, e, sp, near_min, flags, facings, values)
                 some, every = some | flags[v], every & flags[v]
             for i in range(foreign_start[t], foreign_start[t + 1]):
                 v, owner = foreign[i], foreign_owner[i]
                 if owner < first or not visited[owner]:
-                    _evaluate(points, normals, shape, k1, k2, v, e, sp, near_min, flags,
-                              facings, values)
+                    _evaluate(p3, n3, s6, k1, k2, v, e, sp, near_min, flags, facings, values)
                 some, every = some | flags[v], every & flags[v]
         else:
             for v in range(own_start[t], own_start[t + 1]):
-                _evaluate_facing(points, normals, v, e, sp, flags, facings)
+                _evaluate_facing(p3, n3, v, e, sp, flags, facings)
                 some, every = some | flags[v], every & flags[v]
             for i in range(foreign_start[t], foreign_start[t + 1]):
                 v, owner = foreign[i], foreign_owner[i]
                 if owner < first or not visited[owner]:
-                    _evaluate_facing(points, normals, v, e, sp, flags, facings)
+                    _evaluate_facing(p3, n3, v, e, sp, flags, facings)
                 some, every = some | flags[v], every & flags[v]
         mixed = some & ~every
         contour = contour_on[t] and mixed & FACING != 0
@@ -310,9 +314,10 @@ def _unsegmented_gradient(faces, f, points, normals, shape, k1, k2, e, sp, value
     :func:`tile_segments` if it is ``known`` there, else computed (a called kernel, not inlined:
     the path is rare, and a branch around inlined array code slows the caller's loop down)."""
     phi = np.empty(3, np.float32)
+    p3, n3, s6 = points.reshape(-1), normals.reshape(-1), shape.reshape(-1)
     for i in range(3):
         v = faces[f, i]
-        phi[i] = values[v] if known else np.float32(radial(points, normals, shape, k1, k2, v, e, sp))
+        phi[i] = values[v] if known else np.float32(radial(p3, n3, s6, k1, k2, v, e, sp))
     gx, gy, gz, area = _face_gradient(faces, f, points, phi[0], phi[1], phi[2])
     # rounded as the segments' are (:func:`tile_segments`)
     return (np.float64(np.float32(gx)), np.float64(np.float32(gy)), np.float64(np.float32(gz)),
