@@ -21,22 +21,27 @@ __all__ = ["polylines", "drop_short"]
 
 
 @kernel
-def _chain(start, end, n_nodes):
+def _chain(start, end, n_nodes, work, marks):
     m = len(start)
-    from_node = np.full(n_nodes, -1, np.int64)
-    to_node = np.full(n_nodes, -1, np.int64)
+    from_node = work[:n_nodes]
+    to_node = work[n_nodes : 2 * n_nodes]
+    succ = work[2 * n_nodes : 2 * n_nodes + m]
+    has_pred, head, seen = marks[:m], marks[m : 2 * m], marks[2 * m : 3 * m]
+    from_node[:] = -1
+    to_node[:] = -1
+    succ[:] = -1
+    has_pred[:] = False
+    seen[:] = False
     for i in range(m - 1, -1, -1):  # the lowest segment at each node wins
         from_node[start[i]] = i
         to_node[end[i]] = i
-    succ = np.full(m, -1, np.int64)
-    has_pred = np.zeros(m, np.bool_)
     for i in range(m):
         j = from_node[end[i]]
         if j >= 0 and to_node[start[j]] == i:
             succ[i] = j
             has_pred[j] = True
-    head = ~has_pred  # path heads; cycle heads are added below
-    seen = np.zeros(m, np.bool_)
+    for i in range(m):  # path heads; cycle heads are added below
+        head[i] = not has_pred[i]
     for i in range(m):
         if head[i]:
             j = i
@@ -74,13 +79,25 @@ def _chain(start, end, n_nodes):
     return offsets, conn
 
 
-def polylines(start: np.ndarray, end: np.ndarray, n_nodes: int) -> tuple[np.ndarray, np.ndarray]:
+def polylines(
+    start: np.ndarray,
+    end: np.ndarray,
+    n_nodes: int,
+    work: np.ndarray | None = None,
+    marks: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
     """Chain segments ``start[i] → end[i]`` (node numbers) into polylines: VTK
     ``(offsets, connectivity)``. Polyline c is ``connectivity[offsets[c]:offsets[c + 1]]``; a
-    closed loop repeats its first node at its end."""
-    if len(start) == 0:
+    closed loop repeats its first node at its end. ``work`` (int64, 2 · n_nodes + m for m
+    segments) and ``marks`` (bool, 3 m) are scratch, allocated when not given: a caller that
+    chains every view passes the same ones (fresh pages cost more than the chaining's reads
+    of them)."""
+    m = len(start)
+    if m == 0:
         return np.zeros(1, np.int64), np.zeros(0, np.int64)
-    return _chain(start, end, n_nodes)
+    if work is None or marks is None:
+        work, marks = np.empty(2 * n_nodes + m, np.int64), np.empty(3 * m, np.bool_)
+    return _chain(start, end, n_nodes, work, marks)
 
 
 @kernel

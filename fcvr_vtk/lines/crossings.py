@@ -205,16 +205,13 @@ def tile_segments(tiles, visited, contour_on, suggestive_on, own_start, foreign_
 
 
 @kernel
-def number(start, end, node_of):
-    """Nodes of the segments: each crossed edge numbered in order of first use; returns the edge
-    of each node and each segment's start and end node. ``node_of`` (one int32 per mesh edge,
-    all −1) is scratch, left all −1 again."""
-    m = len(start)
-    node_edge = np.empty(2 * m, np.int64)
-    first = np.empty(m, np.int32)
-    last = np.empty(m, np.int32)
+def number(start, end, node_of, node_edge, first, last):
+    """Nodes of the segments: each crossed edge numbered in order of first use. Writes the edge
+    of each node into ``node_edge`` (room for 2 · len(start)) and each segment's start and end
+    node into ``first`` and ``last``; returns the number of nodes. ``node_of`` (one int32 per
+    mesh edge, all −1) is scratch, left all −1 again."""
     count = 0
-    for i in range(m):
+    for i in range(len(start)):
         for side in range(2):
             e = start[i] if side == 0 else end[i]
             if node_of[e] < 0:
@@ -227,7 +224,7 @@ def number(start, end, node_of):
                 last[i] = node_of[e]
     for k in range(count):
         node_of[node_edge[k]] = -1
-    return node_edge[:count].copy(), first, last
+    return count
 
 
 @kernel

@@ -235,11 +235,18 @@ class LineExtractor:
         )
         parts = _split_ids(union, weight, threads)
         with_radial = "suggestive" in selected
+        # each part's segments in its own slice of buffers with room for all of its faces
+        room = [(int(face_count.take(p).sum()), int(candidate_count.take(p).sum())) for p in parts]
+        total_c, total_s = (sum(r[i] for r in room) for i in range(2))
+        buffers = [scratch.buffer(f"contour {i}", total_c, np.int32) for i in range(3)], [
+            scratch.buffer(f"suggestive {i}", total_s, np.int32) for i in range(3)
+        ] + [scratch.buffer("gradient", total_s, np.float32, 4)]
+        at = np.cumsum([(0, 0)] + room, axis=0)
 
-        def segments(part):
-            nc, ns = int(face_count.take(part).sum()), int(candidate_count.take(part).sum())
-            c = [np.empty(nc, np.int32) for _ in range(3)]
-            s = [np.empty(ns, np.int32) for _ in range(3)] + [np.empty((ns, 4), np.float32)]
+        def segments(index):
+            part, (c0, s0), (nc, ns) = parts[index], at[index], room[index]
+            c = [b[c0 : c0 + nc] for b in buffers[0]]
+            s = [b[s0 : s0 + ns] for b in buffers[1]]
             nc, ns = crossings.tile_segments(
                 part, visited, contour_on, suggestive_on, surface.tile_own_start,
                 surface.tile_foreign_start, surface.tile_foreign, surface.tile_foreign_owner,
@@ -249,7 +256,7 @@ class LineExtractor:
             )
             return [x[:nc] for x in c] + [_NO_GRADIENT], [x[:ns] for x in s]
 
-        found = list(zip(*map_ordered(segments, parts, threads))) or [[], []]
+        found = list(zip(*map_ordered(segments, range(len(parts)), threads))) or [[], []]
         found = {k: found[i] for i, k in enumerate(KINDS) if k in selected}
 
         def numbered(kind):
@@ -259,7 +266,11 @@ class LineExtractor:
             start, end, gradient = (x[0] if len(x) == 1 else np.concatenate(x)
                                     for x in (start, end, gradient))
             face = np.concatenate(face)
-            node_edge, first, last = crossings.number(start, end, scratch.node_of(kind))
+            m = len(start)
+            node_edge = scratch.buffer(f"node edge {kind}", 2 * m, np.int64)
+            first, last = (scratch.buffer(f"{side} {kind}", m, np.int32) for side in ("first", "last"))
+            count = crossings.number(start, end, scratch.node_of(kind), node_edge, first, last)
+            node_edge = node_edge[:count]
             if kind == "suggestive":  # which triangles' gradients the segments hold
                 ends = crossings.node_segments(first, last, len(node_edge))
             else:
@@ -277,7 +288,11 @@ class LineExtractor:
             points, strength, ok = values[kind]
             if ok is not None:  # suggestive: both ends must pass the thresholds
                 start, end, face = crossings.kept(ok, start, end, face)
-            lines = chain.polylines(start, end, len(points))
+            m, n = len(start), len(points)
+            lines = chain.polylines(
+                start, end, n, scratch.buffer(f"chain {kind}", 2 * n + m, np.int64),
+                scratch.buffer(f"marks {kind}", 3 * m, np.bool_),
+            )
             if ok is not None:
                 offsets, conn, points, strength = chain.drop_short(
                     *lines, points, strength, min_length
@@ -354,7 +369,9 @@ class _Scratch:
     (:data:`.crossings.FACING` …), n·v (float64) and κ_r (float32) per vertex, the candidate faces of
     suggestive contours as one byte per face, and per kind one int32 per mesh edge for
     :func:`.crossings.number` (left all −1 after each use), so that both kinds are numbered
-    side by side."""
+    side by side; and the work arrays of a view's steps (:meth:`buffer`), kept from view to view.
+    On the chest CT fresh arrays each view cost ~6500 page faults, ~20 ms of system time (load
+    ~2, this machine)."""
 
     def __init__(self, surface: IsoSurface) -> None:
         self.flags = np.zeros(len(surface.points), np.uint8)
@@ -364,6 +381,18 @@ class _Scratch:
         self.candidate[surface.suggestive_faces] = 1
         self.n_edges = len(surface.edges)
         self._node_of: dict[str, np.ndarray] = {}
+        self._buffers: dict[str, np.ndarray] = {}
+
+    def buffer(self, name: str, n: int, dtype, width: int = 0) -> np.ndarray:
+        """The first ``n`` rows (of ``width`` columns when given) of the work array ``name``,
+        grown by a quarter when short. Its contents are left from the previous view; a name
+        belongs to one step of one view at a time."""
+        shape = (n, width) if width else (n,)
+        buffer = self._buffers.get(name)
+        if buffer is None or len(buffer) < n or buffer.shape[1:] != shape[1:] or buffer.dtype != dtype:
+            grown = n if buffer is None else max(n, len(buffer) + len(buffer) // 4)
+            buffer = self._buffers[name] = np.empty((grown, *shape[1:]), dtype)
+        return buffer[:n]
 
     def node_of(self, kind: str) -> np.ndarray:
         if kind not in self._node_of:
