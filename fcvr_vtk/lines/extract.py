@@ -347,7 +347,7 @@ class LineExtractor:
         rule out (for suggestive contours, of those with candidate faces); in interactive mode
         only those around the previous frame's lines."""
         contour_tiles, front_tiles = cluster_visibility(surface, *_view(eye))
-        front_tiles &= np.diff(surface.suggestive_tile_start) > 0
+        front_tiles = front_tiles & (np.diff(surface.suggestive_tile_start) > 0)
         turn = _turn_deg(self._previous_eye, eye)
         out = {}
         for kind in kinds:
