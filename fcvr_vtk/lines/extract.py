@@ -247,25 +247,28 @@ class LineExtractor:
             part, (c0, s0), (nc, ns) = parts[index], at[index], room[index]
             c = [b[c0 : c0 + nc] for b in buffers[0]]
             s = [b[s0 : s0 + ns] for b in buffers[1]]
-            nc, ns = crossings.tile_segments(
+            return crossings.tile_segments(
                 part, visited, contour_on, suggestive_on, surface.tile_own_start,
                 surface.tile_foreign_start, surface.tile_foreign, surface.tile_foreign_owner,
                 surface.tiles.start, scratch.candidate, surface.faces, surface.face_edges,
                 surface.points, surface.normals, surface.shape, surface.k1, surface.k2, *view,
                 near_min, with_radial, scratch.flags, scratch.facing, scratch.kr, *c, *s,
             )
-            return [x[:nc] for x in c] + [_NO_GRADIENT], [x[:ns] for x in s]
 
-        found = list(zip(*map_ordered(segments, range(len(parts)), threads))) or [[], []]
-        found = {k: found[i] for i, k in enumerate(KINDS) if k in selected}
+        counts = map_ordered(segments, range(len(parts)), threads)
 
         def numbered(kind):
-            start, end, face, gradient = zip(*found[kind] or [[_NONE] * 3 + [_NO_GRADIENT]])
-            # one packet: its arrays as they are (the face ids are copied: they outlive the view
-            # as the next one's seeds, and their packet's buffer is as large as the search)
-            start, end, gradient = (x[0] if len(x) == 1 else np.concatenate(x)
-                                    for x in (start, end, gradient))
-            face = np.concatenate(face)
+            # the parts' runs moved up behind one another, in place: (start, end, face, gradient)
+            column = KINDS.index(kind)
+            n = 0
+            for offset, count in zip(at[:, column], counts):
+                if offset != n:
+                    for b in buffers[column]:
+                        b[n : n + count[column]] = b[offset : offset + count[column]]
+                n += count[column]
+            start, end, face, *gradient = (b[:n] for b in buffers[column])
+            gradient = gradient[0] if gradient else _NO_GRADIENT
+            face = face.copy()  # they outlive the view, as the next one's seeds
             m = len(start)
             node_edge = scratch.buffer(f"node edge {kind}", 2 * m, np.int64)
             first, last = (scratch.buffer(f"{side} {kind}", m, np.int32) for side in ("first", "last"))
