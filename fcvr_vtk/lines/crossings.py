@@ -228,14 +228,14 @@ def number(start, end, node_of, node_edge, first, last):
 
 
 @kernel
-def node_segments(first, last, n_nodes):
-    """The lowest segment starting and the lowest ending at each node (−1: none)."""
-    node_from = np.full(n_nodes, -1, np.int32)
-    node_to = np.full(n_nodes, -1, np.int32)
+def node_segments(first, last, node_from, node_to):
+    """The lowest segment starting and the lowest ending at each node (−1: none), into
+    ``node_from`` and ``node_to`` (one entry per node)."""
+    node_from[:] = -1
+    node_to[:] = -1
     for i in range(len(first) - 1, -1, -1):
         node_from[first[i]] = i
         node_to[last[i]] = i
-    return node_from, node_to
 
 
 @inline

@@ -212,7 +212,8 @@ class LineExtractor:
         """(points, strength, (offsets, connectivity)) of each kind's lines on the ``selected``
         tiles, in compiled packets: segments on runs of tiles, then values at runs of their
         crossing points, then each kind's chaining beside the other's; the faces carrying lines
-        seed interactive mode."""
+        seed interactive mode. The arrays may be the scratch's work arrays, valid until the next
+        view (:func:`_polydata` copies them)."""
         view = _view(eye)
         if self._scratch is None:
             self._scratch = _Scratch(surface)
@@ -275,7 +276,8 @@ class LineExtractor:
             count = crossings.number(start, end, scratch.node_of(kind), node_edge, first, last)
             node_edge = node_edge[:count]
             if kind == "suggestive":  # which triangles' gradients the segments hold
-                ends = crossings.node_segments(first, last, len(node_edge))
+                ends = [scratch.buffer(f"node {side}", count, np.int32) for side in ("from", "to")]
+                crossings.node_segments(first, last, *ends)
             else:
                 ends = (_NONE, _NONE)
             return node_edge, first, last, *ends, face, gradient
@@ -313,14 +315,16 @@ class LineExtractor:
 
     def _node_values(self, surface, eye, numbered, threads, min_angle_deg, min_strength, visited):
         """Points, strengths and (suggestive) threshold tests of every kind's crossing points,
-        in packets of nodes (κ_r is known at the vertices of the ``visited`` tiles)."""
+        in packets of nodes (κ_r is known at the vertices of the ``visited`` tiles), in the
+        scratch's work arrays."""
         view = _view(eye)
         out = {}
         tasks = []
         for kind, (node_edge, *_) in numbered.items():
-            n = len(node_edge)
-            points, strength = np.empty((n, 3), np.float32), np.empty(n, np.float32)
-            ok = np.empty(n, np.bool_) if kind == "suggestive" else None
+            n, buffer = len(node_edge), self._scratch.buffer
+            points = buffer(f"points {kind}", n, np.float32, 3)
+            strength = buffer(f"strength {kind}", n, np.float32)
+            ok = buffer("ok", n, np.bool_) if kind == "suggestive" else None
             out[kind] = (points, strength, ok)
             tasks += [(kind, a, b) for a, b in packets(n, threads, VIEW_PACKET, per_thread=1)]
 
