@@ -52,7 +52,8 @@ def extractor(request):
 def _saddles(extractor) -> int:
     """Suggestive-contour faces the check must at least see: many on the noisy torus; the
     phantom of spheres has hardly any hyperbolic face."""
-    return 1000 if len(extractor.surface.suggestive_faces) > len(extractor.surface.faces) // 4 else 0
+    surface = extractor.surface
+    return 1000 if len(surface.suggestive_faces) > len(surface.faces) // 4 else 0
 
 
 def _cameras(extractor):

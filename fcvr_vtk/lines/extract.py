@@ -272,7 +272,7 @@ class LineExtractor:
             face = face.copy()  # they outlive the view, as the next one's seeds
             m = len(start)
             node_edge = scratch.buffer(f"node edge {kind}", 2 * m, np.int64)
-            first, last = (scratch.buffer(f"{side} {kind}", m, np.int32) for side in ("first", "last"))
+            first, last = (scratch.buffer(f"{s} {kind}", m, np.int32) for s in ("first", "last"))
             count = crossings.number(start, end, scratch.node_of(kind), node_edge, first, last)
             node_edge = node_edge[:count]
             if kind == "suggestive":  # which triangles' gradients the segments hold
@@ -373,8 +373,8 @@ _NO_GRADIENT = np.zeros((0, 4), np.float32)
 
 class _Scratch:
     """Per-view work arrays of one extractor, allocated once: flag bytes
-    (:data:`.crossings.FACING` …), n·v (float64) and κ_r (float32) per vertex, the candidate faces of
-    suggestive contours as one byte per face, and per kind one int32 per mesh edge for
+    (:data:`.crossings.FACING` …), n·v (float64) and κ_r (float32) per vertex, the candidate
+    faces of suggestive contours as one byte per face, and per kind one int32 per mesh edge for
     :func:`.crossings.number` (left all −1 after each use), so that both kinds are numbered
     side by side; and the work arrays of a view's steps (:meth:`buffer`), kept from view to view.
     On the chest CT fresh arrays each view cost ~6500 page faults, ~20 ms of system time (load
@@ -396,8 +396,9 @@ class _Scratch:
         belongs to one step of one view at a time."""
         shape = (n, width) if width else (n,)
         buffer = self._buffers.get(name)
-        if buffer is None or len(buffer) < n or buffer.shape[1:] != shape[1:] or buffer.dtype != dtype:
-            grown = n if buffer is None else max(n, len(buffer) + len(buffer) // 4)
+        fits = buffer is not None and buffer.shape[1:] == shape[1:] and buffer.dtype == dtype
+        if not fits or len(buffer) < n:
+            grown = n if not fits else max(n, len(buffer) + len(buffer) // 4)
             buffer = self._buffers[name] = np.empty((grown, *shape[1:]), dtype)
         return buffer[:n]
 
