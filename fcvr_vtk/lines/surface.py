@@ -98,6 +98,9 @@ class IsoSurface:
         What the default σ was chosen from (:mod:`.noise`); None when the caller gave σ.
     seconds : float
         Time this stage took.
+    phases : dict
+        Wall and process CPU seconds of each phase of this stage, in order (``{name: (wall,
+        cpu)}``): CPU over wall is how many cores the phase kept busy.
     empty_reason : str
         Why there is no surface ("" when there is one).
     """
@@ -135,6 +138,7 @@ class IsoSurface:
     sigma: float = 0.0
     noise: NoiseScale | None = None
     seconds: float = 0.0
+    phases: dict[str, tuple[float, float]] = dataclasses.field(default_factory=dict)
     empty_reason: str = ""
 
     @property
@@ -232,6 +236,30 @@ def _mesh(array: np.ndarray, iso: float, threads: int) -> tuple[np.ndarray, np.n
     return pts, conn.reshape(-1, 3).astype(np.int32)
 
 
+class _Clock:
+    """Wall and process CPU seconds of consecutive phases."""
+
+    def __init__(self) -> None:
+        self.phases: dict[str, tuple[float, float]] = {}
+        self._wall, self._cpu = time.perf_counter(), time.process_time()
+
+    def lap(self, name: str) -> None:
+        """End the phase ``name`` (begun at the previous lap)."""
+        wall, cpu = time.perf_counter(), time.process_time()
+        self.phases[name] = (wall - self._wall, cpu - self._cpu)
+        self._wall, self._cpu = wall, cpu
+
+
+def _read_only(array: np.ndarray) -> np.ndarray:
+    """A read-only view of the voxels. numba compiles a kernel once per argument type, and
+    read-only is part of the type: scans loaded through SimpleITK come read-only, arrays made
+    in memory (the warm-up's) writable, so every voxel kernel sees read-only arrays, the
+    types :mod:`.warmup` compiles."""
+    view = array.view()
+    view.flags.writeable = False
+    return view
+
+
 def _run(threads: int, tasks) -> list:
     """The results of the callables ``tasks``, run on ``threads`` threads."""
     return map_ordered(lambda task: task(), list(tasks), threads)
@@ -299,13 +327,16 @@ def build_surface(
     whatever order the voxels are stored in.
     """
     t0 = time.perf_counter()
+    clock = _Clock()
     volume = volume.right_handed()
     iso = float(iso)
     reason = _check(volume, iso)
     if reason:
         return IsoSurface.empty(reason)
-    finite = volume.finite_array()
+    finite = _read_only(volume.finite_array())
+    clock.lap("checks")
     pts, faces = _mesh(finite, iso, threads)
+    clock.lap("flying edges")
     if len(faces) == 0:
         return IsoSurface.empty(f"the volume has no isosurface at {iso:g}")
     lo, hi = volume.value_range
@@ -321,18 +352,22 @@ def build_surface(
     else:
         _run(threads, edge_packets)
     del finite
+    clock.lap("grid edges, noise")
     sigma = float(sigma)
     normals, shape, k1, k2, gmag, valid = d.vertex_geometry(
-        volume.array, volume.spacing, volume.direction, grid_edges, sigma, min_gradient,
+        _read_only(volume.array), volume.spacing, volume.direction, grid_edges, sigma, min_gradient,
         lambda fn, items: map_ordered(fn, items, threads),
     )
     del grid_edges
+    clock.lap("derivatives")
     faces = mesh.valid_faces(faces, valid)
     if len(faces) == 0:
         return IsoSurface.empty(f"the isosurface at {iso:g} has no defined normal")
     order, start, tiles = _blocks(pts, faces, volume.dimensions, threads)
+    clock.lap("blocks")
     faces, used = mesh.renumber(_take(threads, faces, order), len(pts))
     del order
+    clock.lap("renumber")
     # the per-vertex arrays in the new numbering, side by side
     pts, normals, shape, k1, k2, gmag = _run(
         threads, (lambda x=x: _take(1, x, used) for x in (pts, normals, shape, k1, k2, gmag))
@@ -343,6 +378,7 @@ def build_surface(
     )
     del pts
     feature = float(np.linalg.norm(np.ptp(points, axis=0)) / 2) or 1.0
+    clock.lap("vertex gather")
 
     def median() -> float:
         return float(np.median(gmag)) or 1.0
@@ -360,6 +396,7 @@ def build_surface(
             lambda: mesh.hyperbolic_faces(faces, k1, k2),
         ),
     )
+    clock.lap("edges, bounds, owners")
     edges, face_edges, edge_faces = edge_table
     cone_axis, cone_cos, center, radius = block_bounds
     return IsoSurface(
@@ -396,4 +433,5 @@ def build_surface(
         sigma=sigma,
         noise=noise,
         seconds=time.perf_counter() - t0,
+        phases=clock.phases,
     )
