@@ -43,3 +43,49 @@ def test_phases_cover_the_stage():
     wall = sum(w for w, _ in phases.values())
     assert 0 < wall <= ex.surface.seconds
     assert all(w >= 0 and c >= 0 for w, c in phases.values())
+
+
+def _edge_table_reference(faces: np.ndarray):
+    """The edge table by a stable lexicographic sort of all sides (numpy only)."""
+    n = len(faces)
+    a, b = faces, np.roll(faces, -1, axis=1)  # side j: vertex j to vertex j + 1
+    lo, hi = np.minimum(a, b).ravel(), np.maximum(a, b).ravel()
+    sides = np.arange(3 * n)
+    order = np.lexsort((sides, hi, lo))
+    lo, hi, sides = lo[order], hi[order], sides[order]
+    first = np.r_[True, (lo[1:] != lo[:-1]) | (hi[1:] != hi[:-1])]
+    number = np.cumsum(first) - 1
+    edges = np.stack([lo[first], hi[first]], 1)
+    face_edges = np.empty(3 * n, np.int64)
+    face_edges[sides] = number
+    starts = np.flatnonzero(first)
+    second = np.minimum(starts + 1, len(sides) - 1)
+    lone = np.r_[starts[1:], len(sides)] - starts == 1
+    pair = np.stack([sides[starts] // 3, np.where(lone, sides[starts], sides[second]) // 3], 1)
+    return edges, face_edges.reshape(n, 3), pair
+
+
+def _run_on(threads: int):
+    from fcvr_vtk.lines.parallel import map_ordered
+
+    return lambda fn, items: map_ordered(fn, items, threads)
+
+
+def test_edge_table_matches_a_sort_for_any_threads():
+    """Random triangles (edges shared by one, two or more of them, vertices unused) against a
+    plain sort, on 1 to 4 threads (several face packets and vertex ranges)."""
+    rng = np.random.default_rng(7)
+    faces = rng.integers(0, 40_000, (300_000, 3)).astype(np.int32)
+    want = _edge_table_reference(faces)
+    for threads in (1, 2, 3, 4):
+        got = mesh.edges(faces, 40_001, _run_on(threads), threads)
+        for g, w in zip(got, want):
+            assert np.array_equal(g, w), threads
+
+
+def test_surface_edge_table_matches_a_sort():
+    s = LineExtractor(torus_distance(48, 14.0, 6.0), 0.0, threads=2).surface
+    for g, w in zip((s.edges, s.face_edges, s.edge_faces), _edge_table_reference(s.faces)):
+        assert np.array_equal(g, w)
+    # a closed surface: every edge has two distinct triangles
+    assert (s.edge_faces[:, 0] != s.edge_faces[:, 1]).all()

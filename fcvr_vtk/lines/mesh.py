@@ -11,6 +11,7 @@ import math
 import numpy as np
 
 from ..jit import kernel
+from .parallel import packets
 
 __all__ = [
     "valid_faces",
@@ -131,42 +132,83 @@ def bounds(points, normals, faces, start):
 
 
 @kernel
-def edges(faces, n_vertices):
-    """Unique mesh edges (a < b, sorted), the edge of each triangle side (side j joins vertex j to
-    j + 1) and the two triangles of each edge (the first again where an edge has one): a counting
-    sort of the sides by their lower vertex, then by the other vertex within that short bucket."""
-    n_faces = faces.shape[0]
-    start = np.zeros(n_vertices + 1, np.int64)
-    for f in range(n_faces):
+def _count_sides(faces, lo, hi, count):
+    """``count[v]`` += the sides of faces ``lo``…``hi − 1`` whose lower vertex is v."""
+    for f in range(lo, hi):
+        for j in range(3):
+            count[min(faces[f, j], faces[f, (j + 1) % 3])] += 1
+
+
+@kernel
+def _bucket_offsets(counts, first, last, size):
+    """For the vertices ``first``…``last − 1``: ``size[v]`` = sides in v's bucket, and each
+    face packet's count ``counts[p, v]`` turned into where its sides start in the bucket
+    (packets in face order). Returns the range's sides."""
+    total = 0
+    for v in range(first, last):
+        s = 0
+        for p in range(counts.shape[0]):
+            c = counts[p, v]
+            counts[p, v] = s
+            s += c
+        size[v] = s
+        total += s
+    return total
+
+
+@kernel
+def _bucket_starts(size, first, last, base, start):
+    """``start[v]`` for the vertices ``first``…``last − 1``, the range's buckets beginning at
+    ``base``."""
+    at = base
+    for v in range(first, last):
+        start[v] = at
+        at += size[v]
+
+
+@kernel
+def _fill_sides(faces, lo, hi, start, at, other, side):
+    """Put the sides of faces ``lo``…``hi − 1`` into their lower vertex's bucket: the other
+    vertex and the side's number 3f + j, at ``start[v] + at[v]`` (``at``: this packet's
+    offsets, advanced)."""
+    for f in range(lo, hi):
         for j in range(3):
             a, b = faces[f, j], faces[f, (j + 1) % 3]
-            start[min(a, b) + 1] += 1
-    for v in range(n_vertices):
-        start[v + 1] += start[v]
-    fill = start[:-1].copy()
-    other = np.empty(3 * n_faces, np.int32)
-    side = np.empty(3 * n_faces, np.int32)
-    for f in range(n_faces):
-        for j in range(3):
-            a, b = faces[f, j], faces[f, (j + 1) % 3]
-            pos = fill[min(a, b)]
+            v = min(a, b)
+            pos = start[v] + at[v]
             other[pos] = max(a, b)
             side[pos] = 3 * f + j
-            fill[min(a, b)] += 1
-    out = np.empty((3 * n_faces, 2), np.int32)
-    pair = np.empty((3 * n_faces, 2), np.int32)
-    face_edges = np.empty((n_faces, 3), np.int32)
-    e = 0
-    for v in range(n_vertices):
+            at[v] += 1
+
+
+@kernel
+def _sort_buckets(start, first, last, other, side):
+    """Sort the buckets of vertices ``first``…``last − 1`` by (other vertex, side): an
+    insertion sort, buckets are tiny. Returns the range's unique edges."""
+    unique = 0
+    for v in range(first, last):
         lo, hi = start[v], start[v + 1]
-        for i in range(lo + 1, hi):  # insertion sort by (other vertex, side): buckets are tiny
+        for i in range(lo + 1, hi):
             o, s = other[i], side[i]
             k = i - 1
             while k >= lo and (other[k] > o or (other[k] == o and side[k] > s)):
                 other[k + 1], side[k + 1] = other[k], side[k]
                 k -= 1
             other[k + 1], side[k + 1] = o, s
-        i = lo
+        for i in range(lo, hi):
+            if i == lo or other[i] != other[i - 1]:
+                unique += 1
+    return unique
+
+
+@kernel
+def _emit_edges(start, first, last, other, side, e, out, pair, face_edges):
+    """Number the edges of the sorted buckets of vertices ``first``…``last − 1`` from ``e``:
+    the edge (v, other), its first two triangles (the first again for a lone side) and each
+    side's edge."""
+    for v in range(first, last):
+        hi = start[v + 1]
+        i = start[v]
         while i < hi:
             b = other[i]
             out[e, 0], out[e, 1] = v, b
@@ -181,7 +223,51 @@ def edges(faces, n_vertices):
                 face_edges[side[i] // 3, side[i] % 3] = e
                 i += 1
             e += 1
-    return out[:e].copy(), face_edges, pair[:e].copy()
+
+
+def edges(faces: np.ndarray, n_vertices: int, run, threads: int):
+    """Unique mesh edges (a < b, sorted), the edge of each triangle side (side j joins vertex j to
+    j + 1) and the two triangles of each edge (the first again where an edge has one).
+
+    A counting sort of the sides by their lower vertex, then by (other vertex, side) within that
+    short bucket. Face packets count and place their sides (each packet's own offsets into every
+    bucket, packets in face order), vertex ranges sort their buckets and number their edges
+    (ranges in vertex order): every side lands in the same sorted bucket and every edge gets the
+    same number whatever the packets, so the table does not depend on ``threads``. ``run(fn,
+    items)`` maps over the packets (the caller's thread pool). The arrays are numpy's (huge
+    pages where the kernel offers them: a quarter of this pass was page faults when the kernels
+    allocated them)."""
+    n_faces = len(faces)
+    face_parts = packets(n_faces, threads)
+    vertex_parts = packets(n_vertices, threads)
+    counts = np.zeros((len(face_parts), n_vertices), np.int32)
+    run(lambda p: _count_sides(faces, *face_parts[p], counts[p]), range(len(face_parts)))
+    size = np.empty(n_vertices, np.int64)
+    totals = run(lambda r: _bucket_offsets(counts, *r, size), vertex_parts)
+    start = np.empty(n_vertices + 1, np.int64)
+    start[n_vertices] = 3 * n_faces
+    bases = np.cumsum([0, *totals])
+    run(lambda r: _bucket_starts(size, *vertex_parts[r], int(bases[r]), start), range(len(vertex_parts)))
+    del size
+    other = np.empty(3 * n_faces, np.int32)
+    side = np.empty(3 * n_faces, np.int32)
+    run(
+        lambda p: _fill_sides(faces, *face_parts[p], start, counts[p], other, side),
+        range(len(face_parts)),
+    )
+    del counts
+    unique = run(lambda r: _sort_buckets(start, *r, other, side), vertex_parts)
+    first_edge = np.cumsum([0, *unique])
+    out = np.empty((first_edge[-1], 2), np.int32)
+    pair = np.empty((first_edge[-1], 2), np.int32)
+    face_edges = np.empty((n_faces, 3), np.int32)
+    run(
+        lambda r: _emit_edges(
+            start, *vertex_parts[r], other, side, int(first_edge[r]), out, pair, face_edges
+        ),
+        range(len(vertex_parts)),
+    )
+    return out, face_edges, pair
 
 
 @kernel

@@ -383,12 +383,14 @@ def build_surface(
     def median() -> float:
         return float(np.median(gmag)) or 1.0
 
-    # the independent passes side by side (each is one sequential kernel or numpy call), the
-    # longest (the edge table) first
-    edge_table, block_bounds, tile_bounds, owners, gmed, sfaces = _run(
+    edges, face_edges, edge_faces = mesh.edges(
+        faces, len(points), lambda fn, items: map_ordered(fn, items, threads), threads
+    )
+    clock.lap("edges")
+    # the independent passes side by side (each is one sequential kernel or numpy call)
+    block_bounds, tile_bounds, owners, gmed, sfaces = _run(
         threads,
         (
-            lambda: mesh.edges(faces, len(points)),
             lambda: mesh.bounds(points, normals, faces, start),
             lambda: mesh.bounds(points, normals, faces, tiles.start),
             lambda: vertex_owners(faces, tiles.start, len(points)),
@@ -396,8 +398,7 @@ def build_surface(
             lambda: mesh.hyperbolic_faces(faces, k1, k2),
         ),
     )
-    clock.lap("edges, bounds, owners")
-    edges, face_edges, edge_faces = edge_table
+    clock.lap("bounds, owners")
     cone_axis, cone_cos, center, radius = block_bounds
     return IsoSurface(
         points=points,
