@@ -271,16 +271,20 @@ def edges(faces: np.ndarray, n_vertices: int, run, threads: int):
 
 
 @kernel
-def to_world(pts, origin, spacing, direction):
-    """Index coordinates (N, 3) → world mm, float32: origin + D (ijk ∘ spacing)."""
-    out = np.empty((pts.shape[0], 3), np.float32)
+def to_world(pts, origin, spacing, direction, out):
+    """Index coordinates (N, 3) → world mm into ``out`` (float32): origin + D (ijk ∘ spacing);
+    returns the float32 corners (low, high) of the points' bounding box."""
+    low = np.full(3, np.inf, np.float32)
+    high = np.full(3, -np.inf, np.float32)
     for v in range(pts.shape[0]):
         x = pts[v, 0] * spacing[0]
         y = pts[v, 1] * spacing[1]
         z = pts[v, 2] * spacing[2]
         for r in range(3):
             out[v, r] = origin[r] + direction[r, 0] * x + direction[r, 1] * y + direction[r, 2] * z
-    return out
+            low[r] = min(low[r], out[v, r])
+            high[r] = max(high[r], out[v, r])
+    return low, high
 
 
 @kernel

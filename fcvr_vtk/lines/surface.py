@@ -368,16 +368,23 @@ def build_surface(
     faces, used = mesh.renumber(_take(threads, faces, order), len(pts))
     del order
     clock.lap("renumber")
-    # the per-vertex arrays in the new numbering, side by side
-    pts, normals, shape, k1, k2, gmag = _run(
-        threads, (lambda x=x: _take(1, x, used) for x in (pts, normals, shape, k1, k2, gmag))
+    # the per-vertex arrays in the new numbering
+    pts, normals, shape, k1, k2, gmag = (
+        _take(threads, x, used) for x in (pts, normals, shape, k1, k2, gmag)
     )
-    points = mesh.to_world(
-        pts, np.asarray(volume.origin, float), np.asarray(volume.spacing, float),
-        np.asarray(volume.direction, float),
+    points = np.empty((len(pts), 3), np.float32)
+    geometry = [np.asarray(x, float) for x in (volume.origin, volume.spacing, volume.direction)]
+    corners = _run(
+        threads,
+        (
+            lambda lo=lo, hi=hi: mesh.to_world(pts[lo:hi], *geometry, points[lo:hi])
+            for lo, hi in packets(len(pts), threads)
+        ),
     )
     del pts
-    feature = float(np.linalg.norm(np.ptp(points, axis=0)) / 2) or 1.0
+    low = np.min([c[0] for c in corners], axis=0)
+    high = np.max([c[1] for c in corners], axis=0)
+    feature = float(np.linalg.norm(high - low) / 2) or 1.0
     clock.lap("vertex gather")
 
     def median() -> float:

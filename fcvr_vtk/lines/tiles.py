@@ -71,18 +71,8 @@ class Tiles:
     def build(cls, start: np.ndarray, block: np.ndarray, coords: np.ndarray) -> Tiles:
         """Tiles from their face ranges ``start``, blocks and integer tile coordinates (T, 3)."""
         count = len(block)
-        grid = coords - coords.min(axis=0) + 1  # a margin of one tile: no wrap-around
-        dims = grid.max(axis=0) + 2
-        key = grid[:, 0] + dims[0] * (grid[:, 1] + dims[1] * grid[:, 2])
-        order = np.argsort(key)
-        ordered = key[order]
         neighbours = np.empty((27, count), np.int32)
-        steps = np.array([1, dims[0], dims[0] * dims[1]])
-        offsets = [(i, j, k) for k in (-1, 0, 1) for j in (-1, 0, 1) for i in (-1, 0, 1)]
-        for col, offset in enumerate(offsets):
-            want = key + int(np.dot(offset, steps))
-            pos = np.minimum(np.searchsorted(ordered, want), count - 1)
-            neighbours[col] = np.where(ordered[pos] == want, order[pos], count)
+        _neighbour_table(np.asarray(coords, np.int64), neighbours)
         face_tile = np.repeat(np.arange(count, dtype=np.int32), np.diff(start))
         return cls(start, block, neighbours, face_tile)
 
@@ -93,6 +83,30 @@ class Tiles:
         for _ in range(rings):
             on[: self.count] = np.logical_or.reduce(on.take(self.neighbours), axis=0)
         return on[: self.count]
+
+
+@kernel
+def _neighbour_table(coords, out):
+    """``out[j, t]``: the tile at offset j (i fastest, then j, then k, each −1, 0, 1) of tile t,
+    whose integer coordinates are ``coords[t]``; T where there is none. A dense grid of tile
+    numbers with a margin of one tile, so that no lookup wraps around or leaves it."""
+    count = coords.shape[0]
+    lo = np.empty(3, np.int64)
+    dims = np.empty(3, np.int64)
+    for c in range(3):
+        lo[c] = coords[:, c].min() - 1
+        dims[c] = coords[:, c].max() - lo[c] + 2
+    grid = np.full((dims[2], dims[1], dims[0]), count, np.int32)
+    for t in range(count):
+        grid[coords[t, 2] - lo[2], coords[t, 1] - lo[1], coords[t, 0] - lo[0]] = t
+    for t in range(count):
+        x, y, z = coords[t, 0] - lo[0], coords[t, 1] - lo[1], coords[t, 2] - lo[2]
+        col = 0
+        for k in range(-1, 2):
+            for j in range(-1, 2):
+                for i in range(-1, 2):
+                    out[col, t] = grid[z + k, y + j, x + i]
+                    col += 1
 
 
 @kernel
