@@ -1,12 +1,15 @@
-"""Child-process measurements of the ``lines`` benchmark: numba compile time and peak memory.
+"""Child-process measurements of the ``lines`` benchmark: numba compile time, and the first
+lines after a scan is loaded with their peak memory.
 
-Both need a fresh process: compile time because numba compiles a kernel once per process (cold:
+All need a fresh process: compile time because numba compiles a kernel once per process (cold:
 an empty on-disk cache, ``NUMBA_CACHE_DIR`` pointed at a new folder; warm: the same folder again,
-machine code loaded from it), and peak memory because the kernel's peak-RSS mark (``VmHWM``,
-reset through ``/proc/self/clear_refs``) counts every allocation, numba's and VTK's included,
-which ``tracemalloc`` does not see.
+machine code loaded from it); the first lines because a user's first isovalue meets a process
+that has built no surface yet (every large array is new memory, first touched then: the
+benchmark's own process, which has built the other scans', is not that); and peak memory
+because the kernel's peak-RSS mark (``VmHWM``, reset through ``/proc/self/clear_refs``) counts
+every allocation, numba's and VTK's included, which ``tracemalloc`` does not see.
 
-Run as ``python -m fcvr_vtk.bench.lines_process compile`` or ``… memory PATH ISO``; prints one
+Run as ``python -m fcvr_vtk.bench.lines_process compile`` or ``… first PATH ISO``; prints one
 JSON line.
 """
 
@@ -16,12 +19,13 @@ import json
 import os
 import subprocess
 import sys
+import threading
 import time
 from typing import Any
 
 from .load_suite import _peak_rss, _reset_peak_rss, _rss
 
-__all__ = ["compile_seconds", "peak_memory"]
+__all__ = ["compile_seconds", "first_lines"]
 
 
 def _child(args: list[str], env: dict[str, str] | None = None) -> dict[str, Any]:
@@ -46,10 +50,15 @@ def compile_seconds(cache_dir: str) -> tuple[float, float]:
     return cold, warm
 
 
-def peak_memory(path: str, iso: float) -> dict[str, Any]:
-    """Peak resident memory (bytes) of both stages (one full view, both kinds) on the scan at
-    ``path``, beyond the loaded volume and the compiled kernels, and the volume's size."""
-    return _child(["memory", path, str(iso)])
+def first_lines(path: str, iso: float) -> dict[str, Any]:
+    """The first lines on the scan at ``path`` at ``iso`` in a new process, as the window gets
+    them (:class:`app.line_follow.LineFollower`: the kernels warmed up at start-up, the scan
+    loaded, then the view-independent stage on one worker thread and the first full-mode view,
+    both kinds, on another): ``stage_s`` and ``stage_cpu_s`` (wall and process CPU of the
+    stage), ``first_lines_s`` and ``first_lines_cpu_s`` (both stages), ``phases`` (the stage's,
+    :attr:`~fcvr_vtk.lines.surface.IsoSurface.phases`), ``peak_bytes`` (peak resident memory
+    beyond the loaded volume and the compiled kernels) and ``volume_bytes``."""
+    return _child(["first", path, str(iso)])
 
 
 def _compile() -> dict[str, Any]:
@@ -60,7 +69,7 @@ def _compile() -> dict[str, Any]:
     return {"seconds": time.perf_counter() - t0}
 
 
-def _memory(path: str, iso: float) -> dict[str, Any]:
+def _first(path: str, iso: float) -> dict[str, Any]:
     from fcvr_vtk.camera import Camera
     from fcvr_vtk.io import load
     from fcvr_vtk.lines import LineExtractor
@@ -70,11 +79,29 @@ def _memory(path: str, iso: float) -> dict[str, Any]:
     volume = load(path)
     _reset_peak_rss()
     base = _rss()
-    LineExtractor(volume, iso).extract(Camera(azimuth=30, elevation=20))
-    return {"peak_bytes": _peak_rss() - base, "volume_bytes": volume.nbytes}
+    extractor = LineExtractor(volume, iso)
+    t0, c0 = time.perf_counter(), time.process_time()
+    _on_worker(lambda: extractor.surface)
+    stage_s, stage_cpu_s = time.perf_counter() - t0, time.process_time() - c0
+    _on_worker(lambda: extractor.extract(Camera(azimuth=30, elevation=20)))
+    return {
+        "stage_s": stage_s,
+        "stage_cpu_s": stage_cpu_s,
+        "first_lines_s": time.perf_counter() - t0,
+        "first_lines_cpu_s": time.process_time() - c0,
+        "phases": extractor.surface.phases,
+        "peak_bytes": _peak_rss() - base,
+        "volume_bytes": volume.nbytes,
+    }
+
+
+def _on_worker(work) -> None:
+    worker = threading.Thread(target=work)
+    worker.start()
+    worker.join()
 
 
 if __name__ == "__main__":
     mode = sys.argv[1]
-    result = _compile() if mode == "compile" else _memory(sys.argv[2], float(sys.argv[3]))
+    result = _compile() if mode == "compile" else _first(sys.argv[2], float(sys.argv[3]))
     print(json.dumps(result))

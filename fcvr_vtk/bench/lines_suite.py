@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import statistics
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -33,7 +34,7 @@ from ..lines.view import eye_of
 from ..volume import Volume
 from .lines_reference import reference_lines, smoothed
 from .lines_cleanup import SHORT_PX, VIEW_PX, cleanup
-from .lines_process import compile_seconds, peak_memory
+from .lines_process import compile_seconds, first_lines
 from .load_suite import shared_data
 from .result import Image, Plot, Series, SuiteResult, Table
 
@@ -56,6 +57,8 @@ GOAL_VI_S = 2.0
 GOAL_FIRST_LINES_S = 3.0
 GOAL_SCALING = 1.7
 GOAL_MEMORY = "4 × volume + 300 MB"
+#: fresh processes whose median first lines a scan's row reports
+FIRST_RUNS = 3
 THRESHOLDS = (MIN_ANGLE_DEG, MIN_STRENGTH)
 
 
@@ -100,24 +103,51 @@ def _view_ms(
     return 1000 * statistics.median(times), statistics.median(visited)
 
 
-def _stages(data) -> Table:
-    rows = []
+def _first_in_new_processes(path: Path, iso: float) -> dict:
+    """The median (by first lines) of :data:`FIRST_RUNS` :func:`.lines_process.first_lines`
+    runs, with the range of their first lines and the largest of their peaks."""
+    runs = sorted(
+        (first_lines(str(path), iso) for _ in range(FIRST_RUNS)), key=lambda r: r["first_lines_s"]
+    )
+    median = dict(runs[len(runs) // 2])
+    median["first_lines_range"] = (runs[0]["first_lines_s"], runs[-1]["first_lines_s"])
+    median["peak_bytes"] = max(r["peak_bytes"] for r in runs)
+    return median
+
+
+def _on_worker(work) -> None:
+    """``work()`` on a thread of its own, as the window runs both stages."""
+    worker = threading.Thread(target=work)
+    worker.start()
+    worker.join()
+
+
+def _stages(data) -> tuple[Table, Table | None]:
+    rows, phases = [], None
     for name, volume, iso, path in data:
-        t0 = time.perf_counter()
         ex = LineExtractor(volume, iso)
+        t0, c0 = time.perf_counter(), time.process_time()
+        _on_worker(lambda e=ex: e.surface)
+        stage = {"stage_s": ex.surface.seconds, "stage_cpu_s": time.process_time() - c0}
+        lines = []
+        _on_worker(lambda e=ex: lines.append(e.extract(_path(STEP_DEG)[0])))
+        stage["first_lines_s"] = time.perf_counter() - t0
         surface = ex.surface
-        lines = ex.extract(_path(STEP_DEG)[0])
-        first_lines_s = time.perf_counter() - t0
-        kinds = np.asarray(lines.cell_data["kind"])
+        kinds = np.asarray(lines[0].cell_data["kind"])
         both, visited = _view_ms(ex, KINDS)
+        first = _first_in_new_processes(path, iso) if path is not None else stage
         row = {
             "dataset": name,
             "dims": "×".join(map(str, volume.dimensions)),
             "iso": iso,
             "faces": len(surface.faces),
             "σ mm": surface.sigma,
-            "view-indep. s": surface.seconds,
-            "iso → first lines s": first_lines_s,
+            "view-indep. s": first["stage_s"],
+            "view-indep. CPU s": first["stage_cpu_s"],
+            "iso → first lines s": first["first_lines_s"],
+            "first lines range s": "{:.2f}–{:.2f}".format(*first["first_lines_range"])
+            if path is not None
+            else "—",
             "contours ms": _view_ms(ex, ("contours",))[0],
             "suggestive ms": _view_ms(ex, ("suggestive",))[0],
             "both ms": both,
@@ -126,14 +156,15 @@ def _stages(data) -> Table:
             "polylines c/s": f"{(kinds == CONTOUR).sum()}/{(kinds == SUGGESTIVE).sum()}",
         }
         if path is not None:
-            memory = peak_memory(str(path), iso)
-            budget = 4 * memory["volume_bytes"] + 300 * 2**20
-            row["peak MB"] = memory["peak_bytes"] / 2**20
+            budget = 4 * first["volume_bytes"] + 300 * 2**20
+            row["peak MB"] = first["peak_bytes"] / 2**20
             row["memory goal MB"] = budget / 2**20
         else:
             row["peak MB"] = row["memory goal MB"] = "—"
         rows.append(row)
-    return Table(
+        if name == FULL_CT:
+            phases = _phase_table(first["phases"])
+    table = Table(
         "Stage times (2 threads)",
         list(rows[0]),
         rows,
@@ -143,13 +174,37 @@ def _stages(data) -> Table:
             f"≤ {GOAL_VIEW_SMALL_MS:g} ms on ~0.6 M faces; view-independent ≤ {GOAL_VI_S:g} s on "
             f"the full-size CT, and an isovalue change to the first lines ≤ {GOAL_FIRST_LINES_S:g} s "
             "(iso → first lines: the view-independent stage and the first full-mode view, as the "
-            "window runs them on its workers, frame not included); "
-            f"peak memory ≤ {GOAL_MEMORY}. σ: the derivative scale chosen from the noise level "
-            "(fcvr_vtk.lines.noise). Faces visited: the faces of the "
+            "window runs them, each on a worker thread, frame not included); "
+            f"peak memory ≤ {GOAL_MEMORY}. Scans read from files: view-indep. (wall and process "
+            "CPU), first lines and peak memory are the first isovalue a user sees, in a fresh "
+            "process (kernels warmed up from the on-disk cache as the window does at start-up, "
+            f"the scan loaded, then both stages), the median of {FIRST_RUNS} such processes "
+            "(range: their fastest and slowest first lines; peak: their largest); the "
+            "synthetic tori are measured in this process. σ: the derivative scale chosen from "
+            "the noise level (fcvr_vtk.lines.noise). Faces visited: the faces of the "
             "tiles the face-cluster hierarchy (normal cones of blocks, then of their tiles) "
             "cannot rule out, per kind, as a share of all faces. Peak MB: the peak resident "
-            "memory of both stages and one view in a fresh process (VmHWM), beyond the loaded "
+            "memory of both stages and one view (VmHWM), beyond the loaded "
             "volume and the compiled kernels."
+        ),
+    )
+    return table, phases
+
+
+def _phase_table(phases: dict) -> Table:
+    rows = [
+        {"phase": name, "wall s": wall, "CPU s": cpu, "CPU / wall": cpu / wall if wall else 0.0}
+        for name, (wall, cpu) in phases.items()
+    ]
+    return Table(
+        "View-independent stage by phase (full-size CT, first isovalue, 2 threads)",
+        list(rows[0]),
+        rows,
+        note=(
+            "The phases of the median fresh-process run of the stage table's full-size CT row "
+            "(IsoSurface.phases): wall and process CPU seconds; CPU / wall is how many of the "
+            "two cores the phase kept busy (about 1: a serial phase, or another user of the machine "
+            "held the other core)."
         ),
     )
 
@@ -380,7 +435,7 @@ def run(quick: bool = False) -> SuiteResult:
     compile_table = _compile_table()
     data = _datasets(quick)
     warm_up()
-    stages = _stages(data)
+    stages, phases = _stages(data)
     scaling = _scaling(data)
     interactive, plot = _interactive(data)
     small = [d for d in data if np.prod(d[1].dimensions) <= 70**3]
@@ -417,7 +472,8 @@ def run(quick: bool = False) -> SuiteResult:
         f" {load_after[0]:.1f} at the end, on {os.cpu_count()} CPUs; the run took "
         f"{(time.perf_counter() - started) / 60:.1f} min"
     )
-    tables = [stages, scaling, compile_table, interactive, reference, cleanup_table]
+    tables = [stages, *([phases] if phases else []), scaling, compile_table, interactive,
+              reference, cleanup_table]
     return SuiteResult("lines", summary, tables, [plot], images)
 
 

@@ -14,7 +14,6 @@ from ..jit import kernel
 from .parallel import packets
 
 __all__ = [
-    "valid_faces",
     "face_keys",
     "take_rows",
     "counting_order",
@@ -27,29 +26,21 @@ __all__ = [
 
 
 @kernel
-def valid_faces(faces, ok):
-    """The faces (int32) all of whose vertices are ``ok``, in order."""
-    keep = 0
-    out = np.empty((faces.shape[0], 3), np.int32)
-    for f in range(faces.shape[0]):
-        if ok[faces[f, 0]] and ok[faces[f, 1]] and ok[faces[f, 2]]:
-            for j in range(3):
-                out[keep, j] = faces[f, j]
-            keep += 1
-    return out[:keep]
-
-
-@kernel
-def face_keys(pts, faces, dims, block, tile, out):
+def face_keys(pts, faces, ok, dims, block, tile, out):
     """Sort key of each face into ``out``: its block of ``block``³ cells, then its tile of
     ``tile``³ cells within the block, for the grid cell holding its centroid (index coordinates,
-    float32); return the number of keys and the blocks per axis."""
+    float32); the number of keys K for a face with a vertex not ``ok`` (sorted last, then
+    dropped). Return K and the blocks per axis."""
     per = block // tile
     nb = np.empty(3, np.int64)
     for c in range(3):
         nb[c] = (dims[c] - 2) // block + 1
+    n_keys = nb[0] * nb[1] * nb[2] * per**3
     three = np.float32(3.0)
     for f in range(faces.shape[0]):
+        if not (ok[faces[f, 0]] and ok[faces[f, 1]] and ok[faces[f, 2]]):
+            out[f] = n_keys
+            continue
         key_block, key_tile = 0, 0
         for c in range(2, -1, -1):
             mean = (pts[faces[f, 0], c] + pts[faces[f, 1], c] + pts[faces[f, 2], c]) / three
@@ -57,7 +48,7 @@ def face_keys(pts, faces, dims, block, tile, out):
             key_block = key_block * nb[c] + cell // block
             key_tile = key_tile * per + (cell % block) // tile
         out[f] = key_block * per**3 + key_tile
-    return nb[0] * nb[1] * nb[2] * per**3, nb
+    return n_keys, nb
 
 
 @kernel

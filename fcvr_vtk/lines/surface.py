@@ -279,23 +279,31 @@ def _take(threads: int, x: np.ndarray, index: np.ndarray) -> np.ndarray:
     return out.reshape((len(index), *x.shape[1:]))
 
 
-def _blocks(
-    pts: np.ndarray, faces: np.ndarray, dims, threads: int
-) -> tuple[np.ndarray, np.ndarray, Tiles]:
-    """Stable order of faces by block and, within a block, by tile; the block boundaries and
-    the tiles."""
-    per = BLOCK // TILE
+def _face_order(
+    pts: np.ndarray, faces: np.ndarray, ok: np.ndarray, dims, threads: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Stable order of the faces all of whose vertices are ``ok``, by block and, within a
+    block, by tile; their sort keys; the blocks per axis. (The other faces, next to non-finite
+    voxels or a vanishing gradient, go to a last key of their own and are cut off.)"""
     dims = np.asarray(dims, np.int64)
     key = np.empty(len(faces), np.int64)
-    parts = packets(len(faces), threads)
     (n_keys, nb), *_ = _run(
         threads,
         (
-            lambda lo=lo, hi=hi: mesh.face_keys(pts, faces[lo:hi], dims, BLOCK, TILE, key[lo:hi])
-            for lo, hi in parts
+            lambda lo=lo, hi=hi: mesh.face_keys(
+                pts, faces[lo:hi], ok, dims, BLOCK, TILE, key[lo:hi]
+            )
+            for lo, hi in packets(len(faces), threads)
         ),
     )
-    order, key = mesh.counting_order(key, int(n_keys))
+    order, key = mesh.counting_order(key, int(n_keys) + 1)
+    kept = int(np.searchsorted(key, n_keys))
+    return order[:kept], key[:kept], nb
+
+
+def _blocks(key: np.ndarray, nb: np.ndarray) -> tuple[np.ndarray, Tiles]:
+    """The block boundaries and the tiles of faces sorted by ``key`` (:func:`_face_order`)."""
+    per = BLOCK // TILE
     tile_first = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
     block_key, local_key = np.divmod(key[tile_first], per**3)
     new_block = np.r_[True, block_key[1:] != block_key[:-1]]
@@ -306,7 +314,7 @@ def _blocks(
     local_cell = np.stack([local_key % per, (local_key // per) % per, local_key // per**2], 1)
     coords = block_cell[block_of_tile] * per + local_cell
     tiles = Tiles.build(np.r_[tile_first, len(key)].astype(np.int64), block_of_tile, coords)
-    return order, start, tiles
+    return start, tiles
 
 
 def build_surface(
@@ -360,10 +368,11 @@ def build_surface(
     )
     del grid_edges
     clock.lap("derivatives")
-    faces = mesh.valid_faces(faces, valid)
-    if len(faces) == 0:
+    order, key, nb = _face_order(pts, faces, valid, volume.dimensions, threads)
+    if len(order) == 0:
         return IsoSurface.empty(f"the isosurface at {iso:g} has no defined normal")
-    order, start, tiles = _blocks(pts, faces, volume.dimensions, threads)
+    start, tiles = _blocks(key, nb)
+    del key
     clock.lap("blocks")
     faces, used = mesh.renumber(_take(threads, faces, order), len(pts))
     del order
