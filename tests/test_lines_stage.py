@@ -65,12 +65,6 @@ def _edge_table_reference(faces: np.ndarray):
     return edges, face_edges.reshape(n, 3), pair
 
 
-def _run_on(threads: int):
-    from fcvr_vtk.lines.parallel import map_ordered
-
-    return lambda fn, items: map_ordered(fn, items, threads)
-
-
 def test_edge_table_matches_a_sort_for_any_threads():
     """Random triangles (edges shared by one, two or more of them, vertices unused) against a
     plain sort, on 1 to 4 threads (several face packets and vertex ranges)."""
@@ -78,7 +72,7 @@ def test_edge_table_matches_a_sort_for_any_threads():
     faces = rng.integers(0, 40_000, (300_000, 3)).astype(np.int32)
     want = _edge_table_reference(faces)
     for threads in (1, 2, 3, 4):
-        got = mesh.edges(faces, 40_001, _run_on(threads), threads)
+        got = mesh.edges(faces, 40_001, threads)
         for g, w in zip(got, want):
             assert np.array_equal(g, w), threads
 
@@ -89,3 +83,14 @@ def test_surface_edge_table_matches_a_sort():
         assert np.array_equal(g, w)
     # a closed surface: every edge has two distinct triangles
     assert (s.edge_faces[:, 0] != s.edge_faces[:, 1]).all()
+
+
+def test_counting_order_is_the_stable_sort_for_any_threads():
+    rng = np.random.default_rng(3)
+    key = rng.integers(0, 5_000, 200_000)
+    key[::7] = 4_999  # a crowded bucket, and keys 5000…5099 never used
+    want = np.argsort(key, kind="stable")
+    for threads in (1, 2, 3):
+        order, ordered = mesh.counting_order(key, 5_100, threads)
+        assert np.array_equal(order, want), threads
+        assert np.array_equal(ordered, key[want]), threads

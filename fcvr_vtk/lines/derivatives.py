@@ -36,6 +36,7 @@ import numpy as np
 
 from ..jit import inline, kernel
 from .mesh import counting_order
+from .parallel import map_ordered
 
 __all__ = [
     "SYM",
@@ -324,14 +325,16 @@ def vertex_edges(pts: np.ndarray, dims) -> tuple[tuple, list]:
     return (a, b, t), [packet(lo, hi) for lo, hi in zip(cuts[:-1], cuts[1:]) if hi > lo]
 
 
-def vertex_geometry(array, spacing, direction, edges, sigma: float, min_gradient: float, run):
+def vertex_geometry(
+    array, spacing, direction, edges, sigma: float, min_gradient: float, threads: int
+):
     """Normals (N, 3), geometry tensors (N, 6), κ1, κ2, |∇f| (float32) and validity (bool) at
     the vertices on the grid ``edges`` (a, b, t of :func:`vertex_edges`) of a volume ``array``
     (z, y, x).
 
-    ``sigma`` is the derivative scale in mm (0: raw central differences); ``run(fn, items)``
-    maps ``fn`` over the packets of columns (the caller's thread pool). Non-finite voxels within a stencil's
-    reach make the vertex invalid.
+    ``sigma`` is the derivative scale in mm (0: raw central differences); packets of columns
+    run on ``threads`` threads. Non-finite voxels within a stencil's reach make the vertex
+    invalid.
     """
     nz, ny, nx = array.shape
     a, b, t = edges
@@ -339,7 +342,7 @@ def vertex_geometry(array, spacing, direction, edges, sigma: float, min_gradient
     weights = [gaussian_weights(sigma / s if sigma > 0 else 0.0) for s in spacing]
     reach = np.array([(len(w) - 1) // 2 for w in weights], np.int64)
     count = -(-nz // SLAB) * -(-ny // COLUMN) * -(-nx // COLUMN)
-    order, key = counting_order(_column_keys(a, ny, nx), count)
+    order, key = counting_order(_column_keys(a, ny, nx), count, threads)
     start = np.searchsorted(key, np.arange(count + 1))
     m = world_matrix(spacing, direction)
     normals = np.empty((n, 3), np.float32)
@@ -358,5 +361,5 @@ def vertex_geometry(array, spacing, direction, edges, sigma: float, min_gradient
             min_gradient, normals, shape, k1, k2, gmag, ok,
         )
 
-    run(columns, packets)
+    map_ordered(columns, packets, threads)
     return normals, shape, k1, k2, gmag, ok

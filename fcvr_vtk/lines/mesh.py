@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from ..jit import kernel
-from .parallel import packets
+from .parallel import map_ordered, packets
 
 __all__ = [
     "face_keys",
@@ -62,20 +62,40 @@ def take_rows(src, index, out):
 
 
 @kernel
-def counting_order(key, n_keys):
-    """The stable sorting permutation of ``key`` (values in [0, n_keys)) and the sorted keys."""
-    start = np.zeros(n_keys + 1, np.int64)
-    for i in range(len(key)):
-        start[key[i] + 1] += 1
-    for k in range(n_keys):
-        start[k + 1] += start[k]
+def _count_keys(key, lo, hi, count):
+    """``count[k]`` += the items ``lo``…``hi − 1`` of ``key`` equal to k."""
+    for i in range(lo, hi):
+        count[key[i]] += 1
+
+
+@kernel
+def _place_keys(key, lo, hi, start, at, order, ordered):
+    """Put the items ``lo``…``hi − 1`` of ``key`` at ``start[k] + at[k]`` of the sorting
+    permutation ``order`` and the sorted keys ``ordered`` (``at``: this packet's offsets in
+    every bucket, advanced)."""
+    for i in range(lo, hi):
+        k = key[i]
+        pos = start[k] + at[k]
+        order[pos] = i
+        ordered[pos] = k
+        at[k] += 1
+
+
+def counting_order(key: np.ndarray, n_keys: int, threads: int) -> tuple[np.ndarray, np.ndarray]:
+    """The stable sorting permutation of ``key`` (values in [0, n_keys)) and the sorted keys,
+    on ``threads`` threads (packets of ``key`` count and place their items, packets in order:
+    the same permutation for any threads)."""
+    parts = packets(len(key), threads)
+    counts = np.zeros((len(parts), n_keys), np.int32)
+    map_ordered(lambda p: _count_keys(key, *parts[p], counts[p]), range(len(parts)), threads)
+    start = _bucket_layout(counts, threads)
     order = np.empty(len(key), np.int64)
-    for i in range(len(key)):
-        order[start[key[i]]] = i
-        start[key[i]] += 1
     ordered = np.empty(len(key), np.int64)
-    for i in range(len(key)):
-        ordered[i] = key[order[i]]
+    map_ordered(
+        lambda p: _place_keys(key, *parts[p], start, counts[p], order, ordered),
+        range(len(parts)),
+        threads,
+    )
     return order, ordered
 
 
@@ -132,9 +152,9 @@ def _count_sides(faces, lo, hi, count):
 
 @kernel
 def _bucket_offsets(counts, first, last, size):
-    """For the vertices ``first``…``last − 1``: ``size[v]`` = sides in v's bucket, and each
-    face packet's count ``counts[p, v]`` turned into where its sides start in the bucket
-    (packets in face order). Returns the range's sides."""
+    """For the buckets ``first``…``last − 1``: ``size[v]`` = items in bucket v, and each
+    packet's count ``counts[p, v]`` turned into where its items start in the bucket (packets
+    in order). Returns the range's items."""
     total = 0
     for v in range(first, last):
         s = 0
@@ -149,12 +169,29 @@ def _bucket_offsets(counts, first, last, size):
 
 @kernel
 def _bucket_starts(size, first, last, base, start):
-    """``start[v]`` for the vertices ``first``…``last − 1``, the range's buckets beginning at
+    """``start[v]`` for the buckets ``first``…``last − 1``, the range's buckets beginning at
     ``base``."""
     at = base
     for v in range(first, last):
         start[v] = at
         at += size[v]
+
+
+def _bucket_layout(counts: np.ndarray, threads: int) -> np.ndarray:
+    """Where each of B buckets starts (B + 1 entries, the last the total) from each packet's
+    count of items in every bucket (P, B), which become the packets' offsets within every
+    bucket (in place, packets in order); in ranges of buckets on ``threads`` threads."""
+    n = counts.shape[1]
+    parts = packets(n, threads)
+    size = np.empty(n, np.int64)
+    totals = map_ordered(lambda r: _bucket_offsets(counts, *r, size), parts, threads)
+    bases = np.cumsum([0, *totals])
+    start = np.empty(n + 1, np.int64)
+    start[n] = bases[-1]
+    map_ordered(
+        lambda r: _bucket_starts(size, *parts[r], int(bases[r]), start), range(len(parts)), threads
+    )
+    return start
 
 
 @kernel
@@ -216,7 +253,7 @@ def _emit_edges(start, first, last, other, side, e, out, pair, face_edges):
             e += 1
 
 
-def edges(faces: np.ndarray, n_vertices: int, run, threads: int):
+def edges(faces: np.ndarray, n_vertices: int, threads: int):
     """Unique mesh edges (a < b, sorted), the edge of each triangle side (side j joins vertex j to
     j + 1) and the two triangles of each edge (the first again where an edge has one).
 
@@ -224,22 +261,17 @@ def edges(faces: np.ndarray, n_vertices: int, run, threads: int):
     short bucket. Face packets count and place their sides (each packet's own offsets into every
     bucket, packets in face order), vertex ranges sort their buckets and number their edges
     (ranges in vertex order): every side lands in the same sorted bucket and every edge gets the
-    same number whatever the packets, so the table does not depend on ``threads``. ``run(fn,
-    items)`` maps over the packets (the caller's thread pool). The arrays are numpy's (huge
-    pages where the kernel offers them: a quarter of this pass was page faults when the kernels
-    allocated them)."""
+    same number whatever the packets, so the table does not depend on ``threads``."""
     n_faces = len(faces)
+
+    def run(fn, items):
+        return map_ordered(fn, items, threads)
+
     face_parts = packets(n_faces, threads)
     vertex_parts = packets(n_vertices, threads)
     counts = np.zeros((len(face_parts), n_vertices), np.int32)
     run(lambda p: _count_sides(faces, *face_parts[p], counts[p]), range(len(face_parts)))
-    size = np.empty(n_vertices, np.int64)
-    totals = run(lambda r: _bucket_offsets(counts, *r, size), vertex_parts)
-    start = np.empty(n_vertices + 1, np.int64)
-    start[n_vertices] = 3 * n_faces
-    bases = np.cumsum([0, *totals])
-    run(lambda r: _bucket_starts(size, *vertex_parts[r], int(bases[r]), start), range(len(vertex_parts)))
-    del size
+    start = _bucket_layout(counts, threads)
     other = np.empty(3 * n_faces, np.int32)
     side = np.empty(3 * n_faces, np.int32)
     run(

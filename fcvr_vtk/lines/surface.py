@@ -296,7 +296,7 @@ def _face_order(
             for lo, hi in packets(len(faces), threads)
         ),
     )
-    order, key = mesh.counting_order(key, int(n_keys) + 1)
+    order, key = mesh.counting_order(key, int(n_keys) + 1, threads)
     kept = int(np.searchsorted(key, n_keys))
     return order[:kept], key[:kept], nb
 
@@ -364,7 +364,7 @@ def build_surface(
     sigma = float(sigma)
     normals, shape, k1, k2, gmag, valid = d.vertex_geometry(
         _read_only(volume.array), volume.spacing, volume.direction, grid_edges, sigma, min_gradient,
-        lambda fn, items: map_ordered(fn, items, threads),
+        threads,
     )
     del grid_edges
     clock.lap("derivatives")
@@ -399,9 +399,7 @@ def build_surface(
     def median() -> float:
         return float(np.median(gmag)) or 1.0
 
-    edges, face_edges, edge_faces = mesh.edges(
-        faces, len(points), lambda fn, items: map_ordered(fn, items, threads), threads
-    )
+    edges, face_edges, edge_faces = mesh.edges(faces, len(points), threads)
     clock.lap("edges")
     # the independent passes side by side (each is one sequential kernel or numpy call)
     block_bounds, tile_bounds, owners, gmed, sfaces = _run(
