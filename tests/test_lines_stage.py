@@ -91,6 +91,6 @@ def test_counting_order_is_the_stable_sort_for_any_threads():
     key[::7] = 4_999  # a crowded bucket, and keys 5000…5099 never used
     want = np.argsort(key, kind="stable")
     for threads in (1, 2, 3):
-        order, ordered = mesh.counting_order(key, 5_100, threads)
+        order, start = mesh.counting_order(key, 5_100, threads)
         assert np.array_equal(order, want), threads
-        assert np.array_equal(ordered, key[want]), threads
+        assert np.array_equal(start, np.searchsorted(key[want], np.arange(5_101))), threads

@@ -342,8 +342,7 @@ def vertex_geometry(
     weights = [gaussian_weights(sigma / s if sigma > 0 else 0.0) for s in spacing]
     reach = np.array([(len(w) - 1) // 2 for w in weights], np.int64)
     count = -(-nz // SLAB) * -(-ny // COLUMN) * -(-nx // COLUMN)
-    order, key = counting_order(_column_keys(a, ny, nx), count, threads)
-    start = np.searchsorted(key, np.arange(count + 1))
+    order, start = counting_order(_column_keys(a, ny, nx), count, threads)
     m = world_matrix(spacing, direction)
     normals = np.empty((n, 3), np.float32)
     shape = np.empty((n, 6), np.float32)

@@ -69,34 +69,28 @@ def _count_keys(key, lo, hi, count):
 
 
 @kernel
-def _place_keys(key, lo, hi, start, at, order, ordered):
+def _place_keys(key, lo, hi, start, at, order):
     """Put the items ``lo``…``hi − 1`` of ``key`` at ``start[k] + at[k]`` of the sorting
-    permutation ``order`` and the sorted keys ``ordered`` (``at``: this packet's offsets in
-    every bucket, advanced)."""
+    permutation ``order`` (``at``: this packet's offsets in every bucket, advanced)."""
     for i in range(lo, hi):
         k = key[i]
-        pos = start[k] + at[k]
-        order[pos] = i
-        ordered[pos] = k
+        order[start[k] + at[k]] = i
         at[k] += 1
 
 
 def counting_order(key: np.ndarray, n_keys: int, threads: int) -> tuple[np.ndarray, np.ndarray]:
-    """The stable sorting permutation of ``key`` (values in [0, n_keys)) and the sorted keys,
-    on ``threads`` threads (packets of ``key`` count and place their items, packets in order:
+    """The stable sorting permutation of ``key`` (values in [0, n_keys)) and where each key's
+    run starts in it (n_keys + 1 entries, the last ``len(key)``), on ``threads`` threads (packets of ``key`` count and place their items, packets in order:
     the same permutation for any threads)."""
     parts = packets(len(key), threads)
     counts = np.zeros((len(parts), n_keys), np.int32)
     map_ordered(lambda p: _count_keys(key, *parts[p], counts[p]), range(len(parts)), threads)
     start = _bucket_layout(counts, threads)
     order = np.empty(len(key), np.int64)
-    ordered = np.empty(len(key), np.int64)
     map_ordered(
-        lambda p: _place_keys(key, *parts[p], start, counts[p], order, ordered),
-        range(len(parts)),
-        threads,
+        lambda p: _place_keys(key, *parts[p], start, counts[p], order), range(len(parts)), threads
     )
-    return order, ordered
+    return order, start
 
 
 @kernel

@@ -281,10 +281,11 @@ def _take(threads: int, x: np.ndarray, index: np.ndarray) -> np.ndarray:
 
 def _face_order(
     pts: np.ndarray, faces: np.ndarray, ok: np.ndarray, dims, threads: int
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Stable order of the faces all of whose vertices are ``ok``, by block and, within a
-    block, by tile; their sort keys; the blocks per axis. (The other faces, next to non-finite
-    voxels or a vanishing gradient, go to a last key of their own and are cut off.)"""
+    block, by tile; the tiles' sort keys and where each tile's faces start in that order; the
+    blocks per axis. (The other faces, next to non-finite voxels or a vanishing gradient, go
+    to a last key of their own and are cut off.)"""
     dims = np.asarray(dims, np.int64)
     key = np.empty(len(faces), np.int64)
     (n_keys, nb), *_ = _run(
@@ -296,24 +297,25 @@ def _face_order(
             for lo, hi in packets(len(faces), threads)
         ),
     )
-    order, key = mesh.counting_order(key, int(n_keys) + 1, threads)
-    kept = int(np.searchsorted(key, n_keys))
-    return order[:kept], key[:kept], nb
+    order, first = mesh.counting_order(key, int(n_keys) + 1, threads)
+    tile_key = np.flatnonzero(first[1:-1] > first[:-2])
+    return order[: first[n_keys]], tile_key, first[tile_key], nb
 
 
-def _blocks(key: np.ndarray, nb: np.ndarray) -> tuple[np.ndarray, Tiles]:
-    """The block boundaries and the tiles of faces sorted by ``key`` (:func:`_face_order`)."""
+def _blocks(
+    tile_key: np.ndarray, tile_first: np.ndarray, n_faces: int, nb: np.ndarray
+) -> tuple[np.ndarray, Tiles]:
+    """The block boundaries and the tiles of the sorted faces (:func:`_face_order`)."""
     per = BLOCK // TILE
-    tile_first = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
-    block_key, local_key = np.divmod(key[tile_first], per**3)
+    block_key, local_key = np.divmod(tile_key, per**3)
     new_block = np.r_[True, block_key[1:] != block_key[:-1]]
-    start = np.r_[tile_first[new_block], len(key)].astype(np.int64)
+    start = np.r_[tile_first[new_block], n_faces].astype(np.int64)
     b = block_key[new_block]
     block_of_tile = np.cumsum(new_block) - 1
     block_cell = np.stack([b % nb[0], (b // nb[0]) % nb[1], b // (nb[0] * nb[1])], 1)
     local_cell = np.stack([local_key % per, (local_key // per) % per, local_key // per**2], 1)
     coords = block_cell[block_of_tile] * per + local_cell
-    tiles = Tiles.build(np.r_[tile_first, len(key)].astype(np.int64), block_of_tile, coords)
+    tiles = Tiles.build(np.r_[tile_first, n_faces].astype(np.int64), block_of_tile, coords)
     return start, tiles
 
 
@@ -351,14 +353,15 @@ def build_surface(
     min_gradient = 1e-6 * (hi - lo) / max(volume.spacing)
     # the noise level (of the volume) beside the vertices' grid edges (of the mesh)
     grid_edges, edge_packets = d.vertex_edges(pts, volume.dimensions)
+    _run(threads, edge_packets)
     noise = None
     if sigma is None:
-        level, *_ = _run(threads, [lambda: noise_level(finite), *edge_packets])
-        contrast = edge_contrast(finite, grid_edges[0], grid_edges[1])
+        level, contrast = _run(
+            threads,
+            (lambda: noise_level(finite), lambda: edge_contrast(finite, *grid_edges[:2])),
+        )
         noise = noise_scale(level, contrast, volume.spacing)
         sigma = noise.sigma
-    else:
-        _run(threads, edge_packets)
     del finite
     clock.lap("grid edges, noise")
     sigma = float(sigma)
@@ -368,11 +371,10 @@ def build_surface(
     )
     del grid_edges
     clock.lap("derivatives")
-    order, key, nb = _face_order(pts, faces, valid, volume.dimensions, threads)
+    order, tile_key, tile_first, nb = _face_order(pts, faces, valid, volume.dimensions, threads)
     if len(order) == 0:
         return IsoSurface.empty(f"the isosurface at {iso:g} has no defined normal")
-    start, tiles = _blocks(key, nb)
-    del key
+    start, tiles = _blocks(tile_key, tile_first, len(order), nb)
     clock.lap("blocks")
     faces, used = mesh.renumber(_take(threads, faces, order), len(pts))
     del order
