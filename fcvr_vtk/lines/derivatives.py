@@ -312,8 +312,8 @@ def vertex_edges(pts: np.ndarray, dims) -> tuple[tuple, list]:
     and the fraction t (N,) from a to b (see :func:`grid_edges`), not filled yet, and the
     packets (callables) that fill them, for the caller's thread pool."""
     n = len(pts)
-    a = np.empty((n, 3), np.int64)
-    b = np.empty((n, 3), np.int64)
+    a = np.empty((n, 3), np.int32)
+    b = np.empty((n, 3), np.int32)
     t = np.empty(n, np.float64)
     dims = np.asarray(dims, np.int64)
     parts = max(1, min(PACKETS, n // MIN_PACKET))
