@@ -9,8 +9,8 @@ draws its frame for it — the follower observes the scene first (:meth:`attach`
 renderer's handle is made) and hands over the new lines without a render of its own — so the
 slider's hot path draws one frame per change, lines or not.
 
-The view-independent stage (isosurface and its derivatives, 0.2–0.7 s for a 256³ scan, 2–3 s
-for a full-size CT) depends only on the isovalue. It is built on a worker thread — numpy and VTK
+The view-independent stage (isosurface and its derivatives, 0.2–0.7 s for a 256³ scan, about
+1.3–1.7 s for a full-size CT on two cores) depends only on the isovalue. It is built on a worker thread — numpy and VTK
 release the GIL, so the window stays responsive while an isovalue slider is dragged — and only
 for the latest isovalue asked for. Per-view extraction runs on the GUI thread where it takes
 tens of ms (surfaces up to :data:`WORKER_FACES` faces), keeping the one-frame-per-change hot

@@ -25,7 +25,7 @@ from typing import Any
 
 from .load_suite import _peak_rss, _reset_peak_rss, _rss
 
-__all__ = ["compile_seconds", "first_lines"]
+__all__ = ["compile_seconds", "first_lines", "on_worker"]
 
 
 def _child(args: list[str], env: dict[str, str] | None = None) -> dict[str, Any]:
@@ -81,9 +81,9 @@ def _first(path: str, iso: float) -> dict[str, Any]:
     base = _rss()
     extractor = LineExtractor(volume, iso)
     t0, c0 = time.perf_counter(), time.process_time()
-    _on_worker(lambda: extractor.surface)
+    on_worker(lambda: extractor.surface)
     stage_s, stage_cpu_s = time.perf_counter() - t0, time.process_time() - c0
-    _on_worker(lambda: extractor.extract(Camera(azimuth=30, elevation=20)))
+    on_worker(lambda: extractor.extract(Camera(azimuth=30, elevation=20)))
     return {
         "stage_s": stage_s,
         "stage_cpu_s": stage_cpu_s,
@@ -95,7 +95,8 @@ def _first(path: str, iso: float) -> dict[str, Any]:
     }
 
 
-def _on_worker(work) -> None:
+def on_worker(work) -> None:
+    """``work()`` on a thread of its own, as the window runs both stages."""
     worker = threading.Thread(target=work)
     worker.start()
     worker.join()

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import statistics
 import tempfile
-import threading
 import time
 from pathlib import Path
 
@@ -34,7 +33,7 @@ from ..lines.view import eye_of
 from ..volume import Volume
 from .lines_reference import reference_lines, smoothed
 from .lines_cleanup import SHORT_PX, VIEW_PX, cleanup
-from .lines_process import compile_seconds, first_lines
+from .lines_process import compile_seconds, first_lines, on_worker
 from .load_suite import shared_data
 from .result import Image, Plot, Series, SuiteResult, Table
 
@@ -115,22 +114,15 @@ def _first_in_new_processes(path: Path, iso: float) -> dict:
     return median
 
 
-def _on_worker(work) -> None:
-    """``work()`` on a thread of its own, as the window runs both stages."""
-    worker = threading.Thread(target=work)
-    worker.start()
-    worker.join()
-
-
 def _stages(data) -> tuple[Table, Table | None]:
     rows, phases = [], None
     for name, volume, iso, path in data:
         ex = LineExtractor(volume, iso)
         t0, c0 = time.perf_counter(), time.process_time()
-        _on_worker(lambda e=ex: e.surface)
+        on_worker(lambda e=ex: e.surface)
         stage = {"stage_s": ex.surface.seconds, "stage_cpu_s": time.process_time() - c0}
         lines = []
-        _on_worker(lambda e=ex: lines.append(e.extract(_path(STEP_DEG)[0])))
+        on_worker(lambda e=ex: lines.append(e.extract(_path(STEP_DEG)[0])))
         stage["first_lines_s"] = time.perf_counter() - t0
         surface = ex.surface
         kinds = np.asarray(lines[0].cell_data["kind"])

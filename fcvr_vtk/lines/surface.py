@@ -15,6 +15,13 @@ block the faces are sorted by finer tiles (:mod:`.tiles`), the grid interactive 
 Suggestive contours need κ_r = 0, and κ_r lies between κ2 and κ1: faces whose vertices are all
 convex (κ2 ≥ 0) or all concave (κ1 < 0) can never carry one, whatever the view, so only the other
 faces (the "hyperbolic" candidates) are kept for that search.
+
+Every pass runs on the extractor's threads, in packets whose results do not depend on how many
+there are: the counting sorts and the edge table count per packet, lay the buckets out per
+range of keys and place per packet (:mod:`.mesh`), so the surface is bitwise the same for any
+number of threads. What is left on one thread is short: the first-use renumbering (inherently
+sequential, 0.09 s on the 3.9 M-face chest CT) and a few numpy calls; ``IsoSurface.phases``
+records wall and CPU per phase.
 """
 
 from __future__ import annotations
