@@ -119,3 +119,17 @@ def test_every_face_with_a_sign_change_carries_its_segment(extractor, kinds, mon
         if "suggestive" in kinds:
             assert len(suggestive) >= _saddles(follow)
             assert np.array_equal(got[1], suggestive)
+
+
+def test_a_view_does_not_depend_on_the_views_before_it(extractor):
+    """The work arrays are kept from view to view (extract._Scratch.buffer): after a view with
+    more lines, one with fewer and one from the other side, every view's lines are a fresh
+    extractor's, for either thread count."""
+    from test_lines_robust import assert_same
+
+    cameras = [*_cameras(extractor), Camera(azimuth=210, elevation=-40)]
+    follow = extractor.clone()
+    for threads in (2, 1):
+        for camera in cameras + cameras[::-1]:
+            fresh = extractor.clone().extract(camera, threads=threads)
+            assert_same(fresh, follow.extract(camera, threads=threads))
