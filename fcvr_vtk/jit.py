@@ -36,9 +36,13 @@ os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 import numba  # noqa: E402 (after the wait policy)
 import numba.extending  # noqa: E402
 
-__all__ = ["kernel", "inline", "parallel_kernel", "prange", "overload"]
+__all__ = ["kernel", "inline", "parallel_kernel", "prange", "overload", "get_num_threads", "types"]
 
 prange = numba.prange
+#: numba's thread count (callable in a kernel: e.g. one band of rows per thread)
+get_num_threads = numba.get_num_threads
+#: numba's types, for the type checks of :func:`overload` implementations
+types = numba.types
 
 _OPTIONS = {"cache": True, "nogil": True, "error_model": "numpy"}
 

@@ -21,49 +21,54 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..jit import inline, overload, parallel_kernel, prange
+from ..jit import get_num_threads, inline, overload, parallel_kernel, prange, types
 
 __all__ = ["kuwahara", "vary_saturation"]
 
 
-#: output rows per parallel task of the Kuwahara kernel (its buffers stay in the core's cache)
-_BLOCK_ROWS = 32
+#: the largest quadrant whose uint8 means are rounded exactly from a float32 division: for a
+#: sum Σ ≤ 255 n the quotient Σ / n lies 1 / 2n or more from any half-integer it does not equal,
+#: more than float32's rounding error (2⁻¹⁶ below 256) while n < 2¹⁵
+MAX_QUADRANT = 2**15 - 1
 
 
 @parallel_kernel
-def _kuwahara_rows(src, r, keep, acc, lut, out):
+def _kuwahara_rows(src, r, keep, acc, divisor, tasks, out):
     """Each pixel of ``out`` the mean of its least-variance quadrant of the RGBA ``src`` (ties:
     the first of top-left, top-right, bottom-left, bottom-right), or ``src`` itself where
-    ``keep`` (an empty ``keep`` keeps none). ``src`` and ``out``: (H, W) uint32 (uint8 RGBA,
-    one pixel a word: a quarter of the loads and stores) or (H, W, 4) float.
+    ``keep`` (bool (H, W)). ``src`` and ``out``: (H, W) uint32 (uint8 RGBA, one pixel a word:
+    a quarter of the loads and stores) or (H, W, 4) float.
 
-    Rows in blocks, one block per task. Window sums are running sums: down the columns (a
-    column's sum over ``r + 1`` rows gains the next row and loses the first) and then along
-    the row, in ``acc``'s dtype (int32/int64 for uint8 input: exact; float64 otherwise); the
-    border repeats the edge pixels, so the ``r`` padded columns on each side have the edge
-    column's sums. A ring of the last ``r + 1`` rows of windows holds both windows a pixel's
-    quadrants need (window rows ``y`` and ``y + r``). The variance is compared as
-    ``n · Σc² − Σ(Σc)²`` (``n`` times the sum of the colour variances; exact for integer sums);
-    the chosen mean is ``Σc / n``: ``lut[Σc]`` (that mean rounded half to even) for uint8, else
-    a division.
+    The rows are split in ``tasks`` contiguous bands (one per thread). Window sums are running
+    sums: down the columns (a column's sum over ``r + 1`` rows gains the next row and loses
+    the first) and then along the row (differences of a running sum, the five channels' sums
+    in one loop), in ``acc``'s dtype (int32/int64 for uint8 input: exact; float64 otherwise);
+    the border repeats the edge pixels, so the ``r`` padded columns on each side have the
+    edge column's sums. A ring of the last ``r + 1`` rows of windows holds both windows a
+    pixel's quadrants need (window rows ``y`` and ``y + r``). The variance is compared as
+    ``n · Σc² − Σ(Σc)²`` (``n`` times the sum of the colour variances; exact for integer
+    sums); the chosen mean is ``Σc / divisor`` (``n`` as float32 for uint8, rounded half to
+    even: exact, see :data:`MAX_QUADRANT`; as float64 otherwise).
     """
     h, w = src.shape[0], src.shape[1]
     n = (r + 1) * (r + 1)
     wb = w + r  # window columns; window column x covers padded columns x .. x + r
-    use_keep = keep.shape[0] > 0
     zero = acc[0]
-    for b in prange((h + _BLOCK_ROWS - 1) // _BLOCK_ROWS):
-        y0 = np.int64(b) * _BLOCK_ROWS
-        y1 = min(y0 + _BLOCK_ROWS, h)
+    band = (h + tasks - 1) // tasks
+    for t in prange(tasks):
+        y0 = np.int64(t) * band
+        y1 = min(y0 + band, h)
         col = np.empty((5, w + 2 * r), acc.dtype)  # sums over r + 1 rows: R, G, B, A, Σc²
         sums = np.empty((r + 1, 4, wb), acc.dtype)  # window sums, a ring of r + 1 rows
         score = np.empty((r + 1, wb), acc.dtype)  # n · Σc² − Σ(Σc)² per window
-        flat = sums.reshape(-1)
-        running = np.zeros(w + 2 * r + 1, acc.dtype)  # running[p]: Σ col[:p] of one channel
+        running = np.zeros((5, w + 2 * r + 1), acc.dtype)  # running[k, p]: Σ col[k, :p]
         squares = np.empty(wb, acc.dtype)  # the window sums of Σc²
-        plane = 4 * wb  # a ring row of flat
-        chosen = np.empty(w, np.int64)
         nothing = np.zeros_like(src[0])
+        # the windows' means, a ring as sums (packed words for uint8, else 4 channels)
+        means = np.empty((r + 1,) + out.shape[2:] + (wb,), out.dtype)
+        flat = means.reshape(-1)
+        plane = flat.size // (r + 1)  # a ring row of flat
+        choice = np.empty(w, np.int64)  # the chosen window of each pixel, an offset in flat
         # window row wy covers padded rows wy .. wy + r: source rows wy - r .. wy (clamped)
         for wy in range(y0, y1 + r):
             if wy == y0:
@@ -76,15 +81,26 @@ def _kuwahara_rows(src, r, keep, acc, lut, out):
                 for p in range(r):
                     col[k, p] = col[k, r]
                     col[k, r + w + p] = col[k, r + w - 1]
-            # the window sums along the row: differences of the running sums (vectorised)
+            # the window sums along the row: differences of the running sums (five independent
+            # running sums in one loop, then vectorised differences)
             slot = wy % (r + 1)
+            c0, c1, c2, c3, c4 = col[0], col[1], col[2], col[3], col[4]
+            q0, q1, q2, q3, q4 = running[0], running[1], running[2], running[3], running[4]
+            t0 = t1 = t2 = t3 = t4 = zero
+            for p in range(w + 2 * r):
+                t0 += c0[p]
+                t1 += c1[p]
+                t2 += c2[p]
+                t3 += c3[p]
+                t4 += c4[p]
+                q0[p + 1] = t0
+                q1[p + 1] = t1
+                q2[p + 1] = t2
+                q3[p + 1] = t3
+                q4[p + 1] = t4
             for k in range(5):
-                ck = col[k]
-                total = zero
-                for p in range(w + 2 * r):
-                    running[p + 1] = total = total + ck[p]
-                upper = running[r + 1 : r + 1 + wb]
-                lower = running[:wb]
+                upper = running[k, r + 1 : r + 1 + wb]
+                lower = running[k, :wb]
                 dst = sums[slot, k] if k < 4 else squares
                 for x in range(wb):
                     dst[x] = upper[x] - lower[x]
@@ -94,31 +110,12 @@ def _kuwahara_rows(src, r, keep, acc, lut, out):
             sc = score[slot]
             for x in range(wb):
                 sc[x] = n * squares[x] - (s0[x] * s0[x] + s1[x] * s1[x] + s2[x] * s2[x])
+            _window_means(sums[slot], divisor, means[slot])
             y = wy - r  # its quadrants' windows are rows y and wy: both in the ring
-            if y < y0:
-                continue
-            # the chosen window per pixel as an offset into the flat ring (a loop of selects,
-            # which vectorises), then the means gathered from there
-            top = y % (r + 1)
-            st = score[top]
-            sb = score[slot]
-            for x in range(w):
-                best = st[x]
-                off = top * plane + x
-                v = st[x + r]
-                off = top * plane + x + r if v < best else off
-                best = v if v < best else best
-                v = sb[x]
-                off = slot * plane + x if v < best else off
-                best = v if v < best else best
-                off = slot * plane + x + r if sb[x + r] < best else off
-                chosen[x] = off
-            o = out[y]
-            for x in range(w):
-                if use_keep and keep[y, x]:
-                    o[x] = src[y, x]
-                else:
-                    _put_mean(o, x, flat, chosen[x], wb, n, lut)
+            if y >= y0:
+                top = y % (r + 1)
+                _choose(score[top], sc, r, top * plane, slot * plane, choice)
+                _gather(src[y], keep[y], flat, choice, wb, out[y])
 
 
 @inline
@@ -151,16 +148,6 @@ def _pixel(row, x, zero):
     return tuple(zero + row[x, k] for k in range(4))
 
 
-def _put_mean(row, x, sums, offset, stride, n, lut):
-    """Pixel ``x`` of a row: the means ``sums[offset + k · stride] / n``, packed from ``lut``
-    (those means rounded, half to even) for a uint32 row."""
-    if row.ndim == 1:
-        row[x] = sum(int(lut[int(sums[offset + k * stride])]) << (8 * k) for k in range(4))
-    else:
-        for k in range(4):
-            row[x, k] = sums[offset + k * stride] / n
-
-
 @overload(_pixel)
 def _pixel_compiled(row, x, zero):
     if row.ndim == 1:
@@ -177,23 +164,111 @@ def _pixel_compiled(row, x, zero):
     return channels
 
 
-@overload(_put_mean)
-def _put_mean_compiled(row, x, sums, offset, stride, n, lut):
-    if row.ndim == 1:
+def _choose(top, bottom, r, top_base, bottom_base, choice):
+    """``choice[x]``: the ring offset (``top_base`` or ``bottom_base`` + a window column) of the
+    window of least score among ``top[x]``, ``top[x + r]``, ``bottom[x]``, ``bottom[x + r]``,
+    the first on a tie."""
+    for x in range(choice.size):
+        scores = (top[x], top[x + r], bottom[x], bottom[x + r])
+        q = scores.index(min(scores))
+        choice[x] = (bottom_base if q >= 2 else top_base) + x + (q & 1) * r
 
-        def packed(row, x, sums, offset, stride, n, lut):
-            row[x] = (
-                np.uint32(lut[np.int64(sums[offset])])
-                | (np.uint32(lut[np.int64(sums[offset + stride])]) << 8)
-                | (np.uint32(lut[np.int64(sums[offset + 2 * stride])]) << 16)
-                | (np.uint32(lut[np.int64(sums[offset + 3 * stride])]) << 24)
-            )
+
+@overload(_choose)
+def _choose_compiled(top, bottom, r, top_base, bottom_base, choice):
+    if isinstance(top.dtype, types.Integer):
+
+        def exact(top, bottom, r, top_base, bottom_base, choice):
+            # the least of 4 · score + i (integer scores are not negative): min only, which
+            # vectorises (a loop of selects on each candidate branched)
+            for x in range(choice.size):
+                k0 = np.int64(top[x]) * 4
+                k1 = np.int64(top[x + r]) * 4 + 1
+                k2 = np.int64(bottom[x]) * 4 + 2
+                k3 = np.int64(bottom[x + r]) * 4 + 3
+                q = min(min(k0, k1), min(k2, k3)) & 3
+                choice[x] = top_base + x + (q & 1) * r + (q >> 1) * (bottom_base - top_base)
+
+        return exact
+
+    def compared(top, bottom, r, top_base, bottom_base, choice):
+        for x in range(choice.size):
+            best = top[x]
+            off = top_base + x
+            if top[x + r] < best:
+                best = top[x + r]
+                off = top_base + x + r
+            if bottom[x] < best:
+                best = bottom[x]
+                off = bottom_base + x
+            if bottom[x + r] < best:
+                off = bottom_base + x + r
+            choice[x] = off
+
+    return compared
+
+
+def _window_means(sums, divisor, means):
+    """Each window's mean colour ``sums[k, x] / divisor`` (``sums``: (4, windows)) into
+    ``means``: rounded half to even and packed into one uint32 word per window (a uint32
+    row), or (4, windows) floats."""
+    values = sums / divisor
+    if means.ndim == 1:
+        means[:] = sum(np.rint(values[k]).astype(np.uint32) << (8 * k) for k in range(4))
+    else:
+        means[:] = values
+
+
+def _gather(src, keep, means, choice, stride, out):
+    """``out[x]``: ``src[x]`` where ``keep[x]``, else the window mean at ``means[choice[x]]``
+    (a packed word, or four channels ``stride`` apart)."""
+    for x in range(out.shape[0]):
+        if out.ndim == 1:
+            out[x] = src[x] if keep[x] else means[choice[x]]
+        else:
+            out[x] = src[x] if keep[x] else means[choice[x] + stride * np.arange(4)]
+
+
+@overload(_window_means)
+def _window_means_compiled(sums, divisor, means):
+    if means.ndim == 1:
+
+        def packed(sums, divisor, means):
+            s0, s1, s2, s3 = sums[0], sums[1], sums[2], sums[3]
+            for x in range(means.size):
+                means[x] = (
+                    np.uint32(np.int32(np.rint(np.float32(s0[x]) / divisor)))
+                    | (np.uint32(np.int32(np.rint(np.float32(s1[x]) / divisor))) << np.uint32(8))
+                    | (np.uint32(np.int32(np.rint(np.float32(s2[x]) / divisor))) << np.uint32(16))
+                    | (np.uint32(np.int32(np.rint(np.float32(s3[x]) / divisor))) << np.uint32(24))
+                )
 
         return packed
 
-    def channels(row, x, sums, offset, stride, n, lut):
+    def channels(sums, divisor, means):
         for k in range(4):
-            row[x, k] = np.float64(sums[offset + k * stride]) / n
+            for x in range(means.shape[1]):
+                means[k, x] = np.float64(sums[k, x]) / divisor
+
+    return channels
+
+
+@overload(_gather)
+def _gather_compiled(src, keep, means, choice, stride, out):
+    if out.ndim == 1:
+
+        def packed(src, keep, means, choice, stride, out):
+            for x in range(out.size):
+                v = means[choice[x]]
+                k = np.uint32(keep[x])  # a blend by masks: the select branched
+                out[x] = (src[x] & (np.uint32(0) - k)) | (v & (k - np.uint32(1)))
+
+        return packed
+
+    def channels(src, keep, means, choice, stride, out):
+        for x in range(out.shape[0]):
+            for k in range(4):
+                out[x, k] = src[x, k] if keep[x] else means[choice[x] + k * stride]
 
     return channels
 
@@ -232,46 +307,72 @@ def _like(values: np.ndarray, dtype) -> np.ndarray:
     return values.astype(dtype)
 
 
-def kuwahara(image: np.ndarray, radius: int = 3, keep: np.ndarray | None = None) -> np.ndarray:
+def _check_out(out: np.ndarray, image: np.ndarray, usable: bool) -> None:
+    """``out`` must be like ``image`` (shape, dtype), C-contiguous, and ``usable`` (the filter's
+    own conditions)."""
+    if not (usable and out.shape == image.shape and out.dtype == image.dtype
+            and out.flags.c_contiguous):  # fmt: skip
+        raise ValueError(
+            f"out must be a C-contiguous {image.dtype} array of {image.shape} the filter can "
+            "write (see its docstring)"
+        )
+
+
+def kuwahara(
+    image: np.ndarray, radius: int = 3, keep: np.ndarray | None = None,
+    out: np.ndarray | None = None,
+) -> np.ndarray:  # fmt: skip
     """The Kuwahara filter of radius ``radius`` (quadrants of ``(radius+1)²`` pixels); pixels
-    where ``keep`` (bool (H, W)) is True keep their value."""
+    where ``keep`` (bool (H, W)) is True keep their value. ``out`` (for an (H, W, 4) image of
+    uint8, float32 or float64: an array like it, C-contiguous, not sharing its memory) is
+    filled and returned instead of a new array."""
     a = _colour(image, "the Kuwahara filter")
     if isinstance(radius, bool) or not isinstance(radius, (int, np.integer)) or radius < 1:
         raise ValueError(f"the Kuwahara radius must be an integer >= 1, got {radius!r}")
     r = int(radius)
     n = (r + 1) ** 2
     if a.dtype == np.uint8:  # exact integer sums; n · Σc² reaches n² · 3 · 255²
+        if n > MAX_QUADRANT:
+            raise ValueError(f"the Kuwahara radius must be at most 180 for uint8 images, got {r}")
         acc = np.int32 if n * n * 3 * 255 * 255 < 2**31 else np.int64
-        lut = np.rint(np.arange(255 * n + 1) / n).astype(np.uint8)
-        dtype = np.uint8
+        divisor, dtype = np.float32(n), np.uint8
     else:
-        acc, lut = np.float64, np.zeros(0, np.uint8)
-        dtype = _working(a.dtype)
+        acc, divisor, dtype = np.float64, np.float64(n), _working(a.dtype)
     h, w, c = a.shape
     if c == 4:
         src = np.ascontiguousarray(a, dtype)
     else:  # the kernel reads four channels: RGB gets a zero alpha
         src = np.zeros((h, w, 4), dtype)
         src[..., :3] = a
-    keep_mask = _keep_mask(keep, a.shape)
-    out = np.empty(src.shape, dtype)
-    if dtype == np.uint8:  # one pixel a uint32 word
-        _kuwahara_rows(src.view(np.uint32)[..., 0], r, keep_mask, np.zeros(1, acc), lut,
-                       out.view(np.uint32)[..., 0])  # fmt: skip
+    keep_mask = np.zeros((h, w), np.bool_) if keep is None else _keep_mask(keep, a.shape)
+    if out is None:
+        out = np.empty(src.shape, dtype)
     else:
-        _kuwahara_rows(src, r, keep_mask, np.zeros(1, acc), lut, out)
+        _check_out(out, a, c == 4 and dtype == a.dtype and not np.shares_memory(out, a))
+    tasks = max(min(get_num_threads(), h), 1)
+    if dtype == np.uint8:  # one pixel a uint32 word
+        _kuwahara_rows(src.view(np.uint32)[..., 0], r, keep_mask, np.zeros(1, acc), divisor,
+                       tasks, out.view(np.uint32)[..., 0])  # fmt: skip
+    else:
+        _kuwahara_rows(src, r, keep_mask, np.zeros(1, acc), divisor, tasks, out)
     return _like(out[..., :c] if c == 3 else out, a.dtype)
 
 
 def vary_saturation(
-    image: np.ndarray, factor: float, keep: np.ndarray | None = None
-) -> np.ndarray:
+    image: np.ndarray, factor: float, keep: np.ndarray | None = None,
+    out: np.ndarray | None = None,
+) -> np.ndarray:  # fmt: skip
     """HSV saturation times ``factor`` (0 grey, 1 unchanged, in [0, 1]), hue and value kept;
-    pixels where ``keep`` (bool (H, W)) is True keep their value."""
+    pixels where ``keep`` (bool (H, W)) is True keep their value. ``out`` (for an image of
+    uint8, float32 or float64: an array like it, C-contiguous; ``image`` itself works, each
+    pixel is read before it is written) is filled and returned instead of a new array."""
     a = _colour(image, "saturation variation")
     if not 0.0 <= factor <= 1.0:
         raise ValueError(f"the saturation factor must be in [0, 1], got {factor}")
-    out = np.empty(a.shape, _working(a.dtype))
+    if out is None:
+        out = np.empty(a.shape, _working(a.dtype))
+    else:
+        _check_out(out, a, a.dtype.type in _NATIVE)
     keep_mask = _keep_mask(keep, a.shape)
     _saturate(np.ascontiguousarray(a), np.float32(factor), keep_mask, out.dtype == np.uint8, out)
     return _like(out, a.dtype)

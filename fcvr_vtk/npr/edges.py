@@ -58,8 +58,13 @@ def luminance(image: np.ndarray) -> np.ndarray:
     if a.shape[2] == 1:
         return a[..., 0].astype(np.float32) * scale
     out = np.empty(a.shape[:2], np.float32)
-    _luma(a, _LUMA * scale, out)
+    _luma(a, _luma_weights(a), out)
     return out
+
+
+def _luma_weights(colour: np.ndarray) -> np.ndarray:
+    """The float32 weights of R, G, B in :func:`luminance` of ``colour``'s dtype."""
+    return _LUMA * (np.float32(1 / 255) if colour.dtype == np.uint8 else np.float32(1))
 
 
 @parallel_kernel
@@ -126,9 +131,21 @@ def dog_edges(
     sigma: float = 1.0,
     threshold: float = 0.01,
     ratio: float = MARR_HILDRETH_RATIO,
+    out: np.ndarray | None = None,
 ) -> np.ndarray:
-    """Edge pixels (bool (H, W)): ``|G_σ − G_{ratio·σ}|`` at or above ``threshold``."""
-    return np.abs(difference_of_gaussians(image, sigma, ratio)) >= threshold
+    """Edge pixels (bool (H, W)): ``|G_σ − G_{ratio·σ}|`` at or above ``threshold``.
+
+    ``image`` is grey (H, W), or an RGB(A) layer (H, W, 3 or 4): then its :func:`luminance`
+    (the same float32 values) is computed as the blur reads each row, in the same kernel as
+    both Gaussians and the threshold. ``out`` (bool (H, W)) is filled and returned if given.
+    """
+    a = np.asarray(image)
+    if a.ndim == 3 and a.shape[2] in (3, 4):
+        return blur_difference(a, sigma, ratio * sigma, threshold=threshold,
+                               luma=_luma_weights(a), out=out)  # fmt: skip
+    if a.ndim != 2:
+        raise ValueError(f"DoG edges need a grey (H, W) or an RGB(A) image, got {a.shape}")
+    return blur_difference(a, sigma, ratio * sigma, threshold=threshold, out=out)
 
 
 @parallel_kernel

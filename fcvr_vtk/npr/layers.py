@@ -63,20 +63,27 @@ def composite_lines(
     mask: np.ndarray,
     color: tuple[float, float, float],
     front: np.ndarray | None = None,
+    out: np.ndarray | None = None,
 ) -> np.ndarray:
-    """The line layer of ``edges & mask`` in ``color`` composited with ``image`` in one pass:
+    """The line layer of ``edges & mask`` in ``color`` composited with ``image``:
     ``over(line_layer(edges & mask, color), image)``, or with ``front`` (the context in front
     of the focus) ``under_front(line_layer(...), image, front)`` — the same bytes, without the
-    layer and the float temporaries (uint8 (H, W, 4))."""
+    layer and the float temporaries (uint8 (H, W, 4)). ``out`` (uint8 (H, W, 4), C-contiguous;
+    it may be ``image`` itself, which then changes in place) receives the result: only the line
+    pixels are written, every other one keeps ``image``'s bytes."""
     colour = line_layer(np.ones((1, 1), bool), color)[0, 0, :3]  # the layer's own rounding
-    out = np.empty(image.shape, np.uint8)
+    if out is None:
+        out = np.array(image, np.uint8, order="C")
+    elif out is not image:
+        if out.shape != image.shape or out.dtype != np.uint8 or not out.flags.c_contiguous:
+            raise ValueError(f"out must be a C-contiguous uint8 array of {image.shape}")
+        np.copyto(out, image)
     under = front is not None
-    _composite(
-        np.ascontiguousarray(image, np.uint8),
+    _draw_lines(
         np.ascontiguousarray(edges, np.bool_),
         np.ascontiguousarray(mask, np.bool_),
         colour,
-        np.ascontiguousarray(front, np.uint8) if under else image[:0, :0],
+        np.ascontiguousarray(front, np.uint8) if under else out[:0, :0],
         under,
         out,
     )
@@ -84,18 +91,19 @@ def composite_lines(
 
 
 @parallel_kernel
-def _composite(image, edges, mask, colour, front, under, out):
-    """An opaque line pixel is ``colour`` (lines last) or ``front + (1 − α_front) · line`` (lines
-    under the context in front, the float32 steps of :func:`under_front` with the line's alpha
-    1: its last term is 0); every other pixel keeps ``image`` (in both orders the formulas give
-    exactly that for a transparent line pixel)."""
+def _draw_lines(edges, mask, colour, front, under, out):
+    """Each line pixel (``edges ∧ mask``) of ``out`` becomes opaque ``colour`` (lines last) or
+    ``front + (1 − α_front) · line`` (lines under the context in front, the float32 steps of
+    :func:`under_front` with the line's alpha 1: its last term is 0); every other pixel keeps
+    what ``out`` holds (in both orders the formulas give exactly that for a transparent line
+    pixel)."""
     h, w = edges.shape
     inv = np.float32(255.0)
     for y in prange(h):
+        e = edges[y]
+        m = mask[y]
         for x in range(w):
-            if not (edges[y, x] and mask[y, x]):
-                for k in range(4):
-                    out[y, x, k] = image[y, x, k]
+            if not (e[x] and m[x]):
                 continue
             if not under:
                 for k in range(3):
