@@ -6,8 +6,9 @@
 - numba's compile cost: a fresh process with no cache, with the on-disk cache, and warm;
 - Canny with and without hysteresis: time and F1 against ``skimage.feature.canny``;
 - the styled frame: an unstyled frame against styled ones at 1024² in one offscreen window
-  (the design of :mod:`fcvr_vtk.render.style_pass`; goal ≤ 1.3×), with the CPU time of the
-  image-space part (read-backs, filters, compositing; goal ≤ 30 ms for the heaviest style);
+  (the design of :mod:`fcvr_vtk.render.style_pass`; goal ≤ 1.3×), with the wall time of the
+  image-space part (read-backs, filters, compositing) and the CPU time of its chain; the
+  heaviest style's chain on its own (goal ≤ 30 ms at 1024²), wall and CPU time;
 - saliency (§3.4.1): the share of an Itti–Koch saliency map that falls on the focus, per style,
   on two CTs.
 """
@@ -32,7 +33,7 @@ from ..npr import (
     sobel_magnitude,
     vary_saturation,
 )
-from ..npr.chain import stylise
+from ..npr.chain import StyleChain
 from .result import SuiteResult, Table
 
 FRAME_GOAL = 1.3
@@ -177,7 +178,8 @@ def _head():
 
 
 def _frame_rows(size: int, repeats: int) -> tuple[list[dict], list[dict]]:
-    """Unstyled against styled frames in one window; the image-space CPU part of each."""
+    """Unstyled against styled frames in one window (the image-space part of each: wall time,
+    and the CPU time of its chain), and the heaviest style's chain on its own."""
     from .. import initial_scene
     from ..render import OffscreenRenderer
     from ..render.scene_lines import scene_lines
@@ -193,14 +195,17 @@ def _frame_rows(size: int, repeats: int) -> tuple[list[dict], list[dict]]:
             apply_style(r.scene, name)
             r.set_lines(None)
             r.time_frames(1)
-            frames, cpu = [], []
+            frames, wall, cpu = [], [], []
             for _ in range(repeats):
                 frames += r.time_frames(1)
-                cpu.append(r.style_pass.filter_s if r.style_pass.active else 0.0)
+                styled = r.style_pass.active
+                wall.append(r.style_pass.filter_s if styled else 0.0)
+                cpu.append(r.style_pass.chain_cpu_s if styled else 0.0)
             t = statistics.median(frames)
             base = t if base is None else base
             rows.append({"style": name, "size": f"{size}²", "frame (s)": t, "× unstyled": t / base,
-                         "image-space CPU (ms)": 1000 * statistics.median(cpu),
+                         "image-space wall (ms)": 1000 * statistics.median(wall),
+                         "chain CPU (ms)": 1000 * statistics.median(cpu),
                          "volume passes": 1 + int(r.scene.style.edges != "none")})  # fmt: skip
         # the heaviest style's image-space chain on its own layers (no read-backs)
         apply_style(r.scene, HEAVIEST)
@@ -208,13 +213,14 @@ def _frame_rows(size: int, repeats: int) -> tuple[list[dict], list[dict]]:
         final = r.render(layers=False)
         lines = scene_lines(volume, r.scene)
         mask = layers.focus_mask
+        chain_of_frames = StyleChain()  # as the window's style pass runs it: buffers reused
         ms, cpu_ms = _median_wall_cpu_ms(
-            lambda: stylise(r.scene.style, final.rgba, mask, layers.focus_diffuse, mask),
+            lambda: chain_of_frames(r.scene.style, final.rgba, mask, layers.focus_diffuse, mask),
             max(repeats, 7),
         )
         t0 = time.perf_counter()
         scene_lines(volume, r.scene)
-        chain.append({"style": HEAVIEST, "size": f"{size}²", "DoG + Kuwahara + compositing (ms)": ms,
+        chain.append({"style": HEAVIEST, "size": f"{size}²", "DoG + Kuwahara + compositing, wall (ms)": ms,
                       "CPU, all threads (ms)": cpu_ms, "goal (ms)": CHAIN_GOAL_MS,
                       "suggestive contours extraction (ms, object space)":
                           1000 * (time.perf_counter() - t0),
@@ -288,7 +294,7 @@ def run(quick: bool = False) -> SuiteResult:
         summary += (
             f"Heaviest style ({HEAVIEST}) at {frame_size}²: frame {heaviest['× unstyled']:.2f}× "
             f"the unstyled one (goal {FRAME_GOAL}×), image-space chain "
-            f"{chain[0]['DoG + Kuwahara + compositing (ms)']:.0f} ms "
+            f"{chain[0]['DoG + Kuwahara + compositing, wall (ms)']:.0f} ms "
             f"({chain[0]['CPU, all threads (ms)']:.0f} ms CPU; goal {CHAIN_GOAL_MS:.0f} ms)."
         )
     tables = [
@@ -305,13 +311,17 @@ def run(quick: bool = False) -> SuiteResult:
         tables.append(Table(
             "Styled frames (CT head)", list(frames[0]), frames,
             "One offscreen window; edge styles redraw the shared vtkVolume once more as the "
-            "focus-diffuse layer, its rays started at the focus depth the final pass left "
-            "(style_pass.py). Image-space CPU: read-backs, filters, compositing inside the "
-            "frame."))  # fmt: skip
+            "focus-diffuse layer over the final pass's depth (style_pass.py). Image-space wall: "
+            "the wall-clock time of the read-backs, the chain and the write-back inside the "
+            "frame (perf_counter); chain CPU: the process CPU time (process_time, numba's "
+            "threads summed) of the chain alone (the read-backs wait for llvmpipe's threads, "
+            "whose CPU time would count too)."))  # fmt: skip
         tables.append(Table("Heaviest style's chain", list(chain[0]), chain,
-                            "On the frame's own layers, without the read-backs (median wall "
-                            "time of 7 calls; the CPU column sums numba's threads: on a loaded "
-                            "machine the wall time also counts waiting for a core)."))
+                            "On the frame's own layers, without the read-backs, through one "
+                            "StyleChain as in the window (buffers reused; median of 7 calls): "
+                            "wall time (perf_counter) and CPU time (process_time, numba's "
+                            "threads summed: on a loaded machine the wall time also counts "
+                            "waiting for a core)."))
     tables.append(Table(
         "Saliency on the focus per style", list(saliency[0]), saliency,
         "Itti–Koch saliency (bench/saliency.py) of each style's 256² image over white; the "

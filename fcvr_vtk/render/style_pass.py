@@ -19,7 +19,7 @@ camera and viewport, in layers between the main renderer (layer 0) and the line 
    front of the focus; each ``StartEvent`` sets the layer uniforms and its ``EndEvent`` reads
    the buffer back and restores them;
 3. layer 2: an empty renderer that keeps the buffers; at its ``EndEvent`` the styled frame
-   computed by :func:`fcvr_vtk.npr.chain.stylise` is written into the colour buffer unblended
+   computed by a :class:`fcvr_vtk.npr.chain.StyleChain` is written into the colour buffer unblended
    (``SetRGBACharPixelData``: the pixels land exactly as computed, and the depth stays the
    focus's, which the line overlay is tested against; a 2-D image actor wrote depth 0).
 
@@ -34,7 +34,7 @@ import time
 
 import numpy as np
 
-from ..npr.chain import stylise
+from ..npr.chain import StyleChain
 from ..scene import Style
 from . import shader_assembly as sa
 from .layers import read_rgba, read_window_depth, viewport_rect
@@ -68,8 +68,13 @@ class StylePass:
     Attributes
     ----------
     filter_s : float
-        Seconds of CPU time of the last styled frame outside VTK (read-backs, filters,
-        compositing), for the benchmarks.
+        Wall-clock seconds of the last styled frame's image-space part (read-backs, the
+        chain, the write-back), for the benchmarks.
+    chain_cpu_s : float
+        CPU seconds (all of the process's threads: numba's) of that frame's chain alone
+        (:class:`~fcvr_vtk.npr.chain.StyleChain`). The read-backs are left out of the CPU
+        time: reading a buffer waits for llvmpipe's threads to finish the frame, whose CPU
+        time would be counted too.
     """
 
     def __init__(self, focus_context: FocusContextVolume, window, main_renderer) -> None:
@@ -105,6 +110,8 @@ class StylePass:
         self._layers: dict[str, np.ndarray] = {}
         self.enabled = True
         self.filter_s = 0.0
+        self.chain_cpu_s = 0.0
+        self._chain = StyleChain()  # its buffers are reused frame to frame
         self._style: Style | None = None
         self.update()
 
@@ -143,7 +150,7 @@ class StylePass:
 
     def _read_final(self, *_args) -> None:
         if self._style is not None:
-            self.filter_s = 0.0
+            self.filter_s = self.chain_cpu_s = 0.0
             self._read("final", depth=True)
 
     def _restore(self) -> None:
@@ -165,8 +172,8 @@ class StylePass:
 
         if self._style is None or "final" not in self._layers:
             return
-        t0 = time.perf_counter()
-        styled = stylise(
+        t0, c0 = time.perf_counter(), time.process_time()
+        styled = self._chain(
             self._style,
             self._layers["final"],
             self._layers["final_mask"],
@@ -174,6 +181,7 @@ class StylePass:
             self._layers.get("diffuse_mask"),
             self._layers.get("front"),
         )
+        self.chain_cpu_s = time.process_time() - c0
         self._layers.clear()
         x, y, w, h = viewport_rect(self.main)
         pixels = numpy_support.numpy_to_vtk(np.ascontiguousarray(styled[::-1]).reshape(-1, 4))
