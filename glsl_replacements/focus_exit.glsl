@@ -7,10 +7,6 @@
     }
     if (!fc_hit)
     {
-      if (fc_restartFromEntry())
-      {
-        continue;
-      }
       break;
     }
     fc_hit = false;

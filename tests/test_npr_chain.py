@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from fcvr_vtk import npr
-from fcvr_vtk.npr.chain import stylise
+from fcvr_vtk.npr.chain import StyleChain, stylise
 from fcvr_vtk.npr.layers import composite_lines
 from fcvr_vtk.scene import Scene, Style
 from fcvr_vtk.styles import apply_style, style_names
@@ -77,6 +77,44 @@ def test_the_heaviest_chain_changes_context_and_draws_lines_only_on_the_focus():
     context = ~visible
     assert np.mean(out[context] != final[context]) > 0.5  # abstracted
     assert np.array_equal(out[visible & ~lines], final[visible & ~lines])  # the focus kept
+
+
+def test_a_style_chain_reuses_its_buffers_and_gives_each_frame_what_stylise_gives():
+    """One StyleChain over frames of changing content, style and size (its buffers are reused
+    and reallocated on a new size): every result equals a fresh stylise of that frame, also
+    for a style that abstracts twice in its buffer (Kuwahara, then saturation in place)."""
+    chain = StyleChain()
+    both = dataclasses.replace(Style(), edges="dog", kuwahara_radius=2, saturation=0.3)
+    sobel = dataclasses.replace(Style(), edges="sobel", sobel_threshold=0.3)  # no abstraction
+    frames = [(both, _layers(45, 61, 0)), (sobel, _layers(45, 61, 1)),
+              (both, _layers(45, 61, 2)), (both, _layers(30, 33, 3))]  # fmt: skip
+    for style, (final, diffuse, focus_mask, visible, front) in frames:
+        for order in ("lines-last", "lines-under-context"):
+            styled = dataclasses.replace(style, order=order)
+            args = (styled, final, visible, diffuse, focus_mask, front)
+            got = chain(*args).copy()
+            assert np.array_equal(got, _composed(*args)), (style.edges, order)
+            assert np.array_equal(got, stylise(*args))
+
+
+def test_dog_edges_of_a_colour_layer_are_those_of_its_luminance():
+    """The DoG kernel reads an RGB(A) layer's luminance as it blurs (uint8 RGBA as packed
+    words): the same edges as the luminance image, on a layer whose channels differ."""
+    rng = np.random.default_rng(5)
+    yy, xx = np.mgrid[:50, :70]
+    layer = np.zeros((50, 70, 4), np.uint8)
+    layer[..., 0] = np.where(xx < 30, 220, 20)  # red edge at x = 30
+    layer[..., 1] = np.where(yy < 25, 40, 200)  # green edge at y = 25
+    layer[..., 2] = np.where(xx + yy < 60, 250, 0)  # blue diagonal
+    layer[..., 3] = rng.integers(0, 256, (50, 70))  # alpha is no part of the luminance
+    for image in (layer, layer[..., :3], layer.astype(np.float32) / 255.0):
+        grey = npr.luminance(image)
+        expected = npr.dog_edges(grey, 1.0, 0.02)
+        assert 50 < expected.sum() < expected.size / 2
+        assert np.array_equal(npr.dog_edges(image, 1.0, 0.02), expected)
+    out = np.ones((50, 70), bool)
+    assert npr.dog_edges(layer, 1.0, 0.02, out=out) is out
+    assert np.array_equal(out, npr.dog_edges(npr.luminance(layer), 1.0, 0.02))
 
 
 def test_composite_lines_is_over_and_under_front_of_the_line_layer():

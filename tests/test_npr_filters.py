@@ -140,6 +140,11 @@ def test_saturation_identity_grey_and_hue():
 def test_bad_parameters_are_clear():
     with pytest.raises(ValueError, match="radius"):
         npr.kuwahara(np.zeros((4, 4, 3)), 0)
+    with pytest.raises(ValueError, match="at most 180"):  # its float32 means stay exact
+        npr.kuwahara(np.zeros((4, 4, 4), np.uint8), 181)
+    with pytest.raises(ValueError, match="out must be"):
+        image = np.zeros((4, 4, 4), np.uint8)
+        npr.kuwahara(image, 1, out=image)  # the filter reads neighbours: not in place
     with pytest.raises(ValueError, match="factor"):
         npr.vary_saturation(np.zeros((4, 4, 3)), 1.5)
     with pytest.raises(ValueError, match="low_threshold"):

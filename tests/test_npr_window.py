@@ -56,15 +56,8 @@ def _shell(scene) -> None:
     scene.context.opacity_scale = 3.0
 
 
-def _diffuse_layers(volume, scene, monkeypatch, from_depth: bool):
-    """The style pass's focus-diffuse layer and mask of one styled frame."""
-    from fcvr_vtk.render import mapper
-
-    if not from_depth:
-        real = mapper.sa.uniforms
-        monkeypatch.setattr(
-            mapper.sa, "uniforms", lambda *a: real(*a[:8], min(a[8], 1))
-        )
+def _diffuse_layers(volume, scene):
+    """The style pass's layers of one styled frame, and the on-request focus-diffuse layer."""
     with OffscreenRenderer(volume, scene, SIZE) as r:
         grabbed = {}
         read = r.style_pass._read
@@ -76,19 +69,19 @@ def _diffuse_layers(volume, scene, monkeypatch, from_depth: bool):
                 grabbed[f"{name}_mask"] = r.style_pass._layers[f"{name}_mask"]
 
         r.style_pass._read = grab
-        styled = r.render(layers=False).rgba
+        r.render(layers=False)
         grabbed = dict(grabbed)
-        # the on-request layer pass: the focus alone, marched from the box entry
+        # the on-request layer pass: the focus alone, in a pass of its own
         grabbed["reference"] = r.render(layers=True).focus_diffuse
-    monkeypatch.undo()
-    return grabbed, styled
+    return grabbed
 
 
 @pytest.mark.parametrize("grid", ["cubic", "mirrored oblique", "non-cubic"])
-def test_the_focus_diffuse_pass_started_at_the_final_depth_finds_the_same_hits(grid, monkeypatch):
-    """The edge styles' focus-diffuse pass starts its rays just before the depth the final pass
-    left: the same layer and mask as a pass marching from the box entry, also where the context
-    hides the focus, on a mirrored oblique grid and a strongly non-cubic one."""
+def test_the_focus_diffuse_pass_over_the_final_depth_finds_the_same_hits(grid):
+    """The edge styles' focus-diffuse pass is drawn over the final pass's depth buffer and
+    keeps it: the same mask as the final pass (the focus wherever it lies, also where the
+    context hides it) and the colours of the on-request layer pass, on a mirrored oblique grid
+    and a strongly non-cubic one."""
     from orientation_grids import OBLIQUE, oblique_grids
 
     scene = sphere_scene(step=0.5)
@@ -102,19 +95,15 @@ def test_the_focus_diffuse_pass_started_at_the_final_depth_finds_the_same_hits(g
     scene.camera.elevation, scene.camera.azimuth = 25.0, 35.0
     _shell(scene)
     apply_style(scene, "Sobel")
-    near, styled_near = _diffuse_layers(volume, scene, monkeypatch, from_depth=True)
-    full, styled_full = _diffuse_layers(volume, scene, monkeypatch, from_depth=False)
-    assert 0.02 < full["diffuse_mask"].mean() < 0.9
-    assert (full["final"][..., 3][full["diffuse_mask"]] == 255).mean() > 0.1  # hidden focus too
-    mask = full["final_mask"]
-    for layers in (near, full):
-        assert np.array_equal(layers["diffuse_mask"], mask)
-        assert np.all(layers["diffuse"][mask, 3] > 0) and np.all(layers["diffuse"][~mask] == 0)
-        # the on-request layer (its alpha holds no light fraction): the same diffuse colours
-        rgb = np.abs(layers["diffuse"][..., :3].astype(int) - full["reference"][..., :3])
-        assert rgb.max() <= 1, rgb.max()
-    assert np.abs(near["diffuse"].astype(int) - full["diffuse"].astype(int)).max() <= 1
-    assert np.abs(styled_near.astype(int) - styled_full.astype(int)).max() <= 1
+    layers = _diffuse_layers(volume, scene)
+    mask = layers["final_mask"]
+    assert 0.02 < mask.mean() < 0.9
+    assert (layers["final"][..., 3][mask] == 255).mean() > 0.1  # hidden focus too
+    assert np.array_equal(layers["diffuse_mask"], mask)
+    assert np.all(layers["diffuse"][mask, 3] > 0) and np.all(layers["diffuse"][~mask] == 0)
+    # the on-request layer (its alpha holds no light fraction): the same diffuse colours
+    rgb = np.abs(layers["diffuse"][..., :3].astype(int) - layers["reference"][..., :3])
+    assert rgb.max() <= 1, rgb.max()
 
 
 def test_a_style_and_adaptive_sampling_in_one_viewport_of_several(volume):

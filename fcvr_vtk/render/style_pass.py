@@ -10,16 +10,17 @@ camera and viewport, in layers between the main renderer (layer 0) and the line 
    focus: where the focus is visible);
 2. layer 1, only for a style with edges: a renderer holding the *same* ``vtkVolume`` (one GPU
    copy of the scan, one shader) redraws it as the focus-diffuse layer over the final pass's
-   depth buffer, which it keeps: its rays start just before the focus depth the final pass
-   left (``fc_startNearDepth``, ``focus_dec.glsl``; the seek through a saturated context is on
-   for edge styles, so that depth is there wherever the focus lies). Measured at the end of
-   session 4, that start almost never triggers and the rays march from the box entry (correct,
-   and cheap: the pass skips context samples; Sobel 1.17-1.20x the unstyled frame at 1024²);
-   see docs/npr.md before relying on it. For the order lines-under-context another renderer draws the context in
-   front of the focus; each ``StartEvent`` sets the layer uniforms and its ``EndEvent`` reads
-   the buffer back and restores them;
+   depth buffer, which it keeps (the seek through a saturated context is on for edge styles,
+   so that depth is there wherever the focus lies; ``focus_init.glsl``,
+   ``focus_depth_exit.glsl``). Its rays march from the box entry and skip the context
+   samples: the pass is cheap (a Sobel frame 1.17x the unstyled one at 1024², 1.17x with
+   this renderer off; a start near the kept depth was tried and removed, docs/npr.md). For
+   the order lines-under-context another renderer draws the context in front of the focus;
+   each ``StartEvent`` sets the layer uniforms and its ``EndEvent`` reads the buffer back and
+   restores them;
 3. layer 2: an empty renderer that keeps the buffers; at its ``EndEvent`` the styled frame
-   computed by a :class:`fcvr_vtk.npr.chain.StyleChain` is written into the colour buffer unblended
+   computed by a :class:`fcvr_vtk.npr.chain.StyleChain` is written into the colour buffer
+   unblended
    (``SetRGBACharPixelData``: the pixels land exactly as computed, and the depth stays the
    focus's, which the line overlay is tested against; a 2-D image actor wrote depth 0).
 
@@ -90,7 +91,7 @@ class StylePass:
         self.composer.SetPreserveDepthBuffer(1)
         for r in (self.diffuse_renderer, self.front_renderer):
             r.AddVolume(focus_context.actor)
-        # the focus-diffuse pass starts its rays at the focus depth the final pass left
+        # the focus-diffuse pass draws over the final pass's depth and keeps it
         self.diffuse_renderer.SetPreserveDepthBuffer(1)
         if window.GetNumberOfLayers() <= COMPOSER_LAYER:
             window.SetNumberOfLayers(COMPOSER_LAYER + 1)
