@@ -35,15 +35,15 @@ def _blur_difference(src, luma, wa, wb, renormalise, threshold, tasks, out):
     """``G_a(src) − G_b(src)`` for the 1-D Gaussians ``wa`` and ``wb`` (an empty ``wb``:
     ``G_a(src)``), separable, both in one pass over the data, into ``out``: float32 (H, W), or
     bool (H, W) for the edge pixels ``|G_a − G_b| >= threshold``. ``src`` is grey (H, W) or a
-    colour layer (H, W, 3 or 4) whose weighted sum ``luma · (R, G, B)`` is blurred (the
-    luminance is computed as each row is read: no grey image in memory).
+    colour layer ((H, W, 3 or 4), or uint8 RGBA as uint32 words (H, W)) whose weighted sum
+    ``luma · (R, G, B)`` is blurred (computed as each row is read: no grey image in memory).
 
-    The rows are split in ``tasks`` contiguous bands (one per thread). A task blurs each source row its
-    band needs once along x, with both kernels, into two rings of the last ``2 r + 1`` blurred
-    rows (``r`` the larger radius: a few rows, they stay in the core's cache), and sums each
-    output row along y from the ring. Rows past the border repeat the edge row, or with
-    ``renormalise`` are left out and each pass divides by the weight that remains (the sums
-    of the kernel's taps inside the image, along x and along y).
+    The rows are split in ``tasks`` contiguous bands (one per thread). A task blurs each
+    source row its band needs once along x, with both kernels, into two rings of the last
+    ``2 r + 1`` blurred rows (``r`` the larger radius: a few rows, they stay in the core's
+    cache), and sums each output row along y from the ring. Rows past the border repeat the
+    edge row, or with ``renormalise`` are left out and each pass divides by the weight that
+    remains (the sums of the kernel's taps inside the image, along x and along y).
     """
     h, w = out.shape
     ra = (wa.size - 1) // 2
@@ -237,7 +237,9 @@ def blur_difference(
         src = np.ascontiguousarray(a, dtype=np.float32)
         weights = np.zeros(3, np.float32)
     else:
-        raise ValueError(f"blur_difference needs a grey (H, W) image or luma weights, got {a.shape}")
+        raise ValueError(
+            f"blur_difference needs a grey (H, W) image, or a colour one and luma, got {a.shape}"
+        )
     dtype = np.float32 if threshold is None else np.bool_
     if out is None:
         out = np.empty(a.shape[:2], dtype)
