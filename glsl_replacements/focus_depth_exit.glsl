@@ -4,9 +4,10 @@
   if (fc_keptDepth != 0)
   {
     // A pass over the final pass's depth keeps it: where it met the focus it computed that
-    // depth (up to the rounding of its jump along the ray), which GL's depth test (less) would
+    // depth (the same hit; the buffer holds it rounded), which GL's depth test (less) would
     // drop, so it writes the nearer of it and the depth there 2^-16 nearer (far below the line
-    // overlay's tolerance); a ray that met no focus draws nothing.
+    // overlay's tolerance); a ray that met no focus draws nothing. (Writing the depth that is
+    // there drops about two thirds of the layer: mutant kept-depth-rewritten.)
     if (fc_focusDepth < 0.0)
     {
       discard;
