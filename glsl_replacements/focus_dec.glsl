@@ -52,3 +52,26 @@ bool fc_crossingAtEnd()
   fc_aboveValue = v;
   return true;
 }
+
+// The style pass's focus-diffuse pass draws over the depth buffer of the frame's final pass
+// (fc_keptDepth 1 or 2). It holds the focus depth wherever the focus lies (the seek through a
+// saturated context is then on), pushed behind the hit for the line overlay, and elsewhere the
+// depth that was there before the volume (the far plane over the background). The pass keeps
+// that depth (focus_depth_exit.glsl) and marches two steps past it. With fc_keptDepth 2 (a ray
+// keeps one step along its way: no adaptive sampling) a ray whose kept depth, less the largest
+// push, lies beyond the box met no focus in the final pass, which sought the focus to the box's
+// exit: it ends before its first sample instead of marching through the box to meet nothing.
+// The guard is the push: a hit near the box's back face, pushed behind it, must not end early.
+bool fc_keptDepthMissesFocus()
+{
+  // the push is at most the bias and the slope term at its steepest (facing 0.05, see
+  // focus_exit.glsl), with a pixel no smaller than at the hit (the pushed depth is further)
+  vec4 endEye = fc_texToView * vec4(g_terminatePos, 1.0);
+  bool perspective = in_projectionMatrix[2][3] != 0.0;
+  float pixelMM = 2.0 * (perspective ? -endEye.z / endEye.w : 1.0) * in_inverseWindowSize.y / in_projectionMatrix[1][1];
+  float behind = (fc_depthBias + fc_depthSlope * pixelMM * 20.0) / (in_sampleDistance * fc_rayStep);
+  float k = floor(g_terminatePointMax - g_currentT - behind) - 2.0;
+  vec3 nearest = g_dataPos + k * g_dirStep;  // the nearest sample the hit can lie behind
+  return fc_keptDepth == 2 && k > 0.0 &&
+    (any(lessThan(nearest, in_texMin[0])) || any(greaterThan(nearest, in_texMax[0])));
+}

@@ -9,14 +9,16 @@
   fc_texToView = g_texToView * inverse(in_cellToPoint[0]);
   if (fc_keptDepth != 0)
   {
-    // The style pass's focus-diffuse pass draws over the depth buffer of the frame's final
-    // pass, which holds the focus depth wherever the focus lies (the seek through a saturated
-    // context is on for edge styles), pushed behind the hit for the line overlay, and keeps
-    // it (focus_depth_exit.glsl). VTK ends the ray at that depth: two steps past it, the
-    // sample after the crossing is inside the ray (with no push the depth is the surface).
-    // The ray marches from the box entry as in the final pass; it skips the context.
+    // over the final pass's depth (fc_keptDepthMissesFocus in focus_dec.glsl): two steps past
+    // it, so that the sample after a crossing just behind the depth is inside the ray
+    bool fc_noFocus = fc_keptDepthMissesFocus();
     g_terminatePos += 2.0 * g_dirStep;
     g_terminatePointMax += 2.0;
+    if (fc_noFocus)
+    {
+      g_exit = true;  // FC_NO_FOCUS_EXIT (a test marks these rays)
+      fc_seeking = false;
+    }
   }
   for (int fc_segment = 0; fc_segment < 2; ++fc_segment)
   {

@@ -82,6 +82,20 @@ def test_the_focus_diffuse_pass_over_the_final_depth_finds_the_same_hits(grid):
     keeps it: the same mask as the final pass (the focus wherever it lies, also where the
     context hides it) and the colours of the on-request layer pass, on a mirrored oblique grid
     and a strongly non-cubic one."""
+    volume, scene = _sphere_view(grid)
+    layers = _diffuse_layers(volume, scene)
+    mask = layers["final_mask"]
+    assert 0.02 < mask.mean() < 0.9
+    assert (layers["final"][..., 3][mask] == 255).mean() > 0.1  # hidden focus too
+    assert np.array_equal(layers["diffuse_mask"], mask)
+    assert np.all(layers["diffuse"][mask, 3] > 0) and np.all(layers["diffuse"][~mask] == 0)
+    # the on-request layer (its alpha holds no light fraction): the same diffuse colours
+    rgb = np.abs(layers["diffuse"][..., :3].astype(int) - layers["reference"][..., :3])
+    assert rgb.max() <= 1, rgb.max()
+
+
+def _sphere_view(grid: str):
+    """A Sobel scene over a sphere with a context shell hiding part of it, on one of three grids."""
     from orientation_grids import OBLIQUE, oblique_grids
 
     scene = sphere_scene(step=0.5)
@@ -95,15 +109,62 @@ def test_the_focus_diffuse_pass_over_the_final_depth_finds_the_same_hits(grid):
     scene.camera.elevation, scene.camera.azimuth = 25.0, 35.0
     _shell(scene)
     apply_style(scene, "Sobel")
+    return volume, scene
+    return volume, scene
+
+
+#: the focus-diffuse pass's early end of a ray that met no focus (focus_init.glsl)
+_EARLY_END = "      g_exit = true;  // FC_NO_FOCUS_EXIT (a test marks these rays)\n"
+
+
+def _marking_early_ends(monkeypatch) -> None:
+    """The shader with the rays that end early drawn opaque magenta (depth 0) instead."""
+    real = sa._read
+
+    def read(name: str) -> str:
+        text = real(name)
+        if name == "focus_init.glsl":
+            assert text.count(_EARLY_END) == 1
+            text = text.replace(_EARLY_END, _EARLY_END + "      fc_focusDepth = 0.0;\n"
+                                "      g_fragColor = vec4(1.0, 0.0, 1.0, 1.0);\n")  # fmt: skip
+        return text
+
+    monkeypatch.setattr(sa, "_read", read)
+
+
+@pytest.mark.parametrize("grid", ["cubic", "non-cubic"])
+def test_the_focus_diffuse_pass_ends_at_once_exactly_the_rays_without_focus(grid, monkeypatch):
+    """The rays whose kept depth shows no focus end before their first sample (the saving of
+    the pass): with those rays marked, the marks cover a good share of the image and no pixel
+    where the final pass met the focus."""
+    volume, scene = _sphere_view(grid)
+    _marking_early_ends(monkeypatch)
     layers = _diffuse_layers(volume, scene)
     mask = layers["final_mask"]
-    assert 0.02 < mask.mean() < 0.9
-    assert (layers["final"][..., 3][mask] == 255).mean() > 0.1  # hidden focus too
+    marked = np.all(layers["diffuse"] == (255, 0, 255, 255), axis=-1)
+    assert marked.mean() > 0.3  # (the pass draws only where the volume's box is)
+    assert not (marked & mask).any()
+
+
+def test_a_hit_pushed_behind_the_box_does_not_end_its_ray_early():
+    """The early end's guard: the kept depth is the hit pushed behind it (the line overlay's
+    tolerance); a focus 1 mm before the box's back face pushed 5 mm lies beyond the box, yet
+    the ray met the focus and must march: the pass finds every hit of the final pass."""
+    from fcvr_vtk import Volume
+
+    axis = np.arange(48) - 23.5
+    x, y, z = np.meshgrid(axis, axis, axis, indexing="ij")
+    # the camera looks along +y: the focus, the plane y = 22.5, lies 1 mm before the back face
+    field = (y - 22.5).astype(np.float32)
+    volume = Volume.from_array(field, spacing=(1.0, 1.0, 1.0), origin=[axis[0]] * 3, order="xyz")
+    scene = sphere_scene(step=0.5)
+    apply_style(scene, "Sobel")
+    scene.lines.depth_tolerance = 5.0
+    layers = _diffuse_layers(volume, scene)
+    mask = layers["final_mask"]
+    assert mask.mean() > 0.2
     assert np.array_equal(layers["diffuse_mask"], mask)
-    assert np.all(layers["diffuse"][mask, 3] > 0) and np.all(layers["diffuse"][~mask] == 0)
-    # the on-request layer (its alpha holds no light fraction): the same diffuse colours
-    rgb = np.abs(layers["diffuse"][..., :3].astype(int) - layers["reference"][..., :3])
-    assert rgb.max() <= 1, rgb.max()
+    assert np.all(layers["diffuse"][mask, 3] > 0)
 
 
 def test_a_style_and_adaptive_sampling_in_one_viewport_of_several(volume):

@@ -123,8 +123,9 @@ class FocusContextVolume:
         #: image, pushed behind the surface for the line overlay; see :meth:`layer_mode`)
         self.exact_layer_depth = True
         #: the focus-diffuse layer is drawn over the depth buffer of the same frame's final pass
-        #: (the style pass): it keeps that depth (a uniform, see
-        #: :func:`~fcvr_vtk.render.shader_assembly.uniforms`)
+        #: (the style pass): it keeps that depth, and its rays that met no focus there end at
+        #: once (a uniform, see :func:`~fcvr_vtk.render.shader_assembly.uniforms`), except with
+        #: adaptive sampling, whose rays change their step on the way
         self.layer_from_depth = False
         #: compile the principal-curvature layer (``LAYER_CURVATURE``) in; a feature switch
         self.curvature_layer = False
@@ -257,7 +258,12 @@ class FocusContextVolume:
             )
             iso = _UNREACHABLE
         assert self._features is not None
-        kept = int(self.layer_from_depth)
+        # a layer pass ends its rays that met no focus at once when the depth is there wherever
+        # the focus lies and the rays keep one step along their way (no adaptive sampling)
+        kept = 0
+        if self.layer_from_depth:
+            early = self._features.seek_through_context and not self._features.adaptive
+            kept = 2 if early else 1
         exact = self._layer_mode == sa.LAYER_FOCUS_DIFFUSE and self.exact_layer_depth
         bias = 0.0 if exact else self._depth_bias_mm
         slope = 0.0 if exact else self.scene.lines.width

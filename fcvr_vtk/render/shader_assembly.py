@@ -277,9 +277,10 @@ def uniforms(
     focus isovalue lies outside the data); ``depth_bias_mm`` and ``depth_slope_px`` push the
     depth written for the focus behind the surface (see ``focus_exit.glsl``); ``layer_mode`` is
     one of ``LAYER_*``; the curvature layer writes ``κ · curvature_scale`` (κ in 1/mm);
-    ``kept_depth`` 1 is for the focus-diffuse layer drawn over the depth buffer of the frame's
-    final pass: the rays march two steps past that depth and keep it (``focus_init.glsl``,
-    ``focus_depth_exit.glsl``).
+    ``kept_depth`` is for the focus-diffuse layer drawn over the depth buffer of the frame's
+    final pass: 1 keeps that depth (the rays march two steps past it), 2 also ends at once the
+    rays whose depth shows that they met no focus (``fc_keptDepthMissesFocus`` in
+    ``focus_dec.glsl``).
     """
     return {
         "fc_iso": float(iso),

@@ -12,17 +12,17 @@ camera and viewport, in layers between the main renderer (layer 0) and the line 
    copy of the scan, one shader) redraws it as the focus-diffuse layer over the final pass's
    depth buffer, which it keeps (the seek through a saturated context is on for edge styles,
    so that depth is there wherever the focus lies; ``focus_init.glsl``,
-   ``focus_depth_exit.glsl``). Its rays march from the box entry and skip the context
-   samples: the pass is cheap (a Sobel frame 1.17x the unstyled one at 1024², 1.17x with
-   this renderer off; a start near the kept depth was tried and removed, docs/npr.md). For
-   the order lines-under-context another renderer draws the context in front of the focus;
+   ``focus_depth_exit.glsl``). Its rays skip the context samples, and those whose kept depth
+   shows that the final pass met no focus end at once (``fc_keptDepthMissesFocus``,
+   ``focus_dec.glsl``: without that the pass cost a full frame more; docs/npr.md). For the
+   order lines-under-context another renderer draws the context in front of the focus;
    each ``StartEvent`` sets the layer uniforms and its ``EndEvent`` reads the buffer back and
    restores them;
 3. layer 2: an empty renderer that keeps the buffers; at its ``EndEvent`` the styled frame
    computed by a :class:`fcvr_vtk.npr.chain.StyleChain` is written into the colour buffer
-   unblended
-   (``SetRGBACharPixelData``: the pixels land exactly as computed, and the depth stays the
-   focus's, which the line overlay is tested against; a 2-D image actor wrote depth 0).
+   unblended (``SetRGBACharPixelData``: the pixels land exactly as computed, and the depth
+   stays the focus's, which the line overlay is tested against; a 2-D image actor wrote
+   depth 0).
 
 A style with no image-space work (none, or object-space lines and shading only) turns the extra
 renderers off: the frame costs what it cost before. The layers are read from and written to the
