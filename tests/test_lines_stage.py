@@ -3,6 +3,8 @@ parallel edge table against an independent reference, for any number of threads.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 from lines_fixtures import torus_distance
 
@@ -94,3 +96,72 @@ def test_counting_order_is_the_stable_sort_for_any_threads():
         order, start = mesh.counting_order(key, 5_100, threads)
         assert np.array_equal(order, want), threads
         assert np.array_equal(start, np.searchsorted(key[want], np.arange(5_101))), threads
+
+
+def _arrays(s: surface.IsoSurface) -> list[np.ndarray]:
+    fields = [getattr(s, f.name) for f in dataclasses.fields(s)]
+    parts = [s.tiles.start, s.tiles.block, s.tiles.neighbours, s.tiles.face_tile]
+    return [x for x in fields if isinstance(x, np.ndarray)] + parts
+
+
+def _nan_sphere() -> Volume:
+    """A sphere with a block of NaN voxels across its surface: faces are dropped."""
+    axis = np.arange(48) - 23.5
+    z, y, x = np.meshgrid(axis, axis, axis, indexing="ij")
+    field = (15 - np.sqrt(x * x + y * y + z * z)).astype(np.float32)
+    field[20:26, 20:30, 30:36] = np.nan
+    return Volume(field)
+
+
+def test_the_surface_is_bitwise_the_same_for_any_threads(monkeypatch):
+    """Packets small enough that every pass is split, on 1 to 4 threads: a surface every vertex
+    of which is valid (renumbered on one thread beside the derivatives) and one with faces
+    dropped next to NaN voxels (sorted and renumbered again after them)."""
+    from fcvr_vtk.lines import parallel
+
+    def small(n, threads, min_size=64, per_thread=parallel.PER_THREAD):
+        return parallel.packets(n, threads, min_size, per_thread)
+
+    for module in (surface, derivatives, mesh):
+        monkeypatch.setattr(module, "packets", small)
+    sorts = []
+    original = surface._sorted_faces
+
+    def counted(*args):
+        sorts.append(bool(args[2].all()))
+        return original(*args)
+
+    monkeypatch.setattr(surface, "_sorted_faces", counted)
+    cases = ((torus_distance(40, 12.0, 5.0), [True]), (_nan_sphere(), [True, False]))
+    for volume, want_sorts in cases:
+        first = None
+        for threads in (1, 2, 3, 4):
+            sorts.clear()
+            s = surface.build_surface(volume, 0.0, threads, sigma=1.0)
+            assert sorts == want_sorts, threads
+            if first is None:
+                first = _arrays(s)
+                # the kept faces only, their vertices numbered in order of first use
+                assert len(s.faces) > 1000 and np.isfinite(s.normals).all()
+                used, first_use = np.unique(s.faces.ravel(), return_index=True)
+                assert np.array_equal(used, np.arange(len(s.points)))
+                assert (np.diff(first_use) > 0).all()
+                continue
+            for a, b in zip(first, _arrays(s)):
+                assert a.dtype == b.dtype and np.array_equal(a, b), threads
+
+
+def test_aside_runs_beside_the_pool_and_returns_its_result():
+    """With two threads the task runs while the pool's other thread takes the caller's packets
+    (it waits for one of them); with one it runs when its result is asked for."""
+    import threading
+
+    from fcvr_vtk.lines.parallel import aside, map_ordered
+
+    seen = threading.Event()
+    wait = aside(lambda: seen.wait(5) and "done", 2)
+    map_ordered(lambda i: seen.set() if i == 3 else None, range(6), 2)
+    assert wait() == "done"
+    calls = []
+    later = aside(lambda: calls.append(1) or len(calls), 1)
+    assert calls == [] and later() == 1

@@ -36,7 +36,7 @@ import numpy as np
 
 from ..jit import inline, kernel
 from .mesh import counting_order
-from .parallel import map_ordered
+from .parallel import map_ordered, packets
 
 __all__ = [
     "SYM",
@@ -298,13 +298,11 @@ def _columns_geometry(
 
 
 @kernel
-def _column_keys(a, ny, nx):
-    """The column (slab, then y, then x block) of each vertex's voxel a, and their number."""
+def _column_keys(a, ny, nx, out):
+    """The column (slab, then y, then x block) of each vertex's voxel a, into ``out``."""
     cy, cx = -(-ny // COLUMN), -(-nx // COLUMN)
-    out = np.empty(a.shape[0], np.int64)
     for v in range(a.shape[0]):
         out[v] = ((a[v, 2] // SLAB) * cy + a[v, 1] // COLUMN) * cx + a[v, 0] // COLUMN
-    return out
 
 
 def vertex_edges(pts: np.ndarray, dims) -> tuple[tuple, list]:
@@ -342,7 +340,14 @@ def vertex_geometry(
     weights = [gaussian_weights(sigma / s if sigma > 0 else 0.0) for s in spacing]
     reach = np.array([(len(w) - 1) // 2 for w in weights], np.int64)
     count = -(-nz // SLAB) * -(-ny // COLUMN) * -(-nx // COLUMN)
-    order, start = counting_order(_column_keys(a, ny, nx), count, threads)
+    keys = np.empty(n, np.int64)
+    map_ordered(
+        lambda p: _column_keys(a[p[0] : p[1]], ny, nx, keys[p[0] : p[1]]),
+        packets(n, threads),
+        threads,
+    )
+    order, start = counting_order(keys, count, threads)
+    del keys
     m = world_matrix(spacing, direction)
     normals = np.empty((n, 3), np.float32)
     shape = np.empty((n, 6), np.float32)
@@ -352,7 +357,7 @@ def vertex_geometry(
     parts = max(1, min(PACKETS, n // MIN_PACKET))
     cuts = np.searchsorted(start, [round(p * n / parts) for p in range(parts + 1)])
     cuts[0], cuts[-1] = 0, count
-    packets = [(int(p), int(q)) for p, q in zip(cuts[:-1], cuts[1:]) if q > p]
+    column_packets = [(int(p), int(q)) for p, q in zip(cuts[:-1], cuts[1:]) if q > p]
 
     def columns(packet: tuple[int, int]) -> None:
         _columns_geometry(
@@ -360,5 +365,5 @@ def vertex_geometry(
             min_gradient, normals, shape, k1, k2, gmag, ok,
         )
 
-    map_ordered(columns, packets, threads)
+    map_ordered(columns, column_packets, threads)
     return normals, shape, k1, k2, gmag, ok

@@ -17,7 +17,7 @@ from typing import TypeVar
 T = TypeVar("T")
 R = TypeVar("R")
 
-__all__ = ["resolve_threads", "packets", "map_ordered"]
+__all__ = ["resolve_threads", "packets", "map_ordered", "aside"]
 
 _POOLS: dict[int, ThreadPoolExecutor] = {}
 #: packets per thread of the view-independent stage (the per-view stage uses one: its packets
@@ -50,7 +50,21 @@ def map_ordered(fn: Callable[[T], R], items: Sequence[T], threads: int) -> list[
     """``[fn(x) for x in items]``, computed by ``threads`` threads."""
     if threads <= 1 or len(items) <= 1:
         return [fn(x) for x in items]
+    return list(_pool(threads).map(fn, items))
+
+
+def aside(fn: Callable[[], R], threads: int) -> Callable[[], R]:
+    """Start ``fn`` on one of the pool's threads and return a callable that waits for its
+    result; the caller meanwhile runs other packets on the same pool (a sequential pass hidden
+    behind parallel work). ``fn`` must not use the pool itself. With one thread ``fn`` runs
+    when its result is asked for."""
+    if threads <= 1:
+        return fn
+    return _pool(threads).submit(fn).result
+
+
+def _pool(threads: int) -> ThreadPoolExecutor:
     pool = _POOLS.get(threads)
     if pool is None:
         pool = _POOLS[threads] = ThreadPoolExecutor(threads, thread_name_prefix="fcvr-lines")
-    return list(pool.map(fn, items))
+    return pool

@@ -19,9 +19,11 @@ faces (the "hyperbolic" candidates) are kept for that search.
 Every pass runs on the extractor's threads, in packets whose results do not depend on how many
 there are: the counting sorts and the edge table count per packet, lay the buckets out per
 range of keys and place per packet (:mod:`.mesh`), so the surface is bitwise the same for any
-number of threads. What is left on one thread is short: the first-use renumbering (inherently
-sequential, 0.09 s on the 3.9 M-face chest CT) and a few numpy calls; ``IsoSurface.phases``
-records wall and CPU per phase.
+number of threads. The first-use renumbering is inherently sequential (0.06–0.1 s on the
+3.9 M-face chest CT): it runs on one thread while the others measure the derivatives, on the
+faces sorted as if every vertex were valid, and is done again after them only when some vertex
+is not (faces next to NaN voxels or a vanishing gradient are dropped). What is left on the
+calling thread is a few numpy calls; ``IsoSurface.phases`` records wall and CPU per phase.
 """
 
 from __future__ import annotations
@@ -36,7 +38,7 @@ from ..volume import Volume
 from . import derivatives as d
 from . import mesh
 from .noise import NoiseScale, edge_contrast, noise_level, noise_scale
-from .parallel import map_ordered, packets
+from .parallel import aside, map_ordered, packets
 from .tiles import TILE, Tiles, vertex_owners
 
 __all__ = ["IsoSurface", "build_surface", "BLOCK"]
@@ -238,9 +240,22 @@ def _mesh(array: np.ndarray, iso: float, threads: int) -> tuple[np.ndarray, np.n
     out = fe.GetOutput()
     if out.GetNumberOfCells() == 0:
         return np.zeros((0, 3), np.float32), np.zeros((0, 3), np.int32)
-    pts = numpy_support.vtk_to_numpy(out.GetPoints().GetData()).copy()
+    # VTK's arrays copied out (its vertex ids narrowed to int32) in packets: numpy's casts
+    # release the GIL
+    vtk_pts = numpy_support.vtk_to_numpy(out.GetPoints().GetData())
     conn = numpy_support.vtk_to_numpy(out.GetPolys().GetConnectivityArray())
-    return pts, conn.reshape(-1, 3).astype(np.int32)
+    pts = np.empty(vtk_pts.shape, vtk_pts.dtype)
+    faces = np.empty((len(conn) // 3, 3), np.int32)
+    copies = [(pts, vtk_pts), (faces.reshape(-1), conn)]
+    _run(
+        threads,
+        (
+            lambda dst=dst, src=src, lo=lo, hi=hi: np.copyto(dst[lo:hi], src[lo:hi], "unsafe")
+            for dst, src in copies
+            for lo, hi in packets(len(src), threads)
+        ),
+    )
+    return pts, faces
 
 
 class _Clock:
@@ -309,6 +324,17 @@ def _face_order(
     return order[: first[n_keys]], tile_key, first[tile_key], nb
 
 
+def _sorted_faces(pts: np.ndarray, faces: np.ndarray, ok: np.ndarray, dims, threads: int):
+    """:func:`_face_order` of the faces whose vertices are all ``ok``, and a callable waiting
+    for those faces renumbered (:func:`.mesh.renumber`, begun :func:`.parallel.aside`); the
+    tile keys are None when no face is left."""
+    order, tile_key, tile_first, nb = _face_order(pts, faces, ok, dims, threads)
+    if len(order) == 0:
+        return None, None, None, nb
+    ordered = _take(threads, faces, order)
+    return aside(lambda: mesh.renumber(ordered, len(pts)), threads), tile_key, tile_first, nb
+
+
 def _blocks(
     tile_key: np.ndarray, tile_first: np.ndarray, n_faces: int, nb: np.ndarray
 ) -> tuple[np.ndarray, Tiles]:
@@ -372,20 +398,29 @@ def build_surface(
     del finite
     clock.lap("grid edges, noise")
     sigma = float(sigma)
+    # the faces in block order, renumbered on one thread while the others measure the
+    # derivatives: the final order when every vertex comes out valid (no face is dropped)
+    dims = volume.dimensions
+    renumbered, tile_key, tile_first, nb = _sorted_faces(
+        pts, faces, np.ones(len(pts), np.bool_), dims, threads
+    )
+    clock.lap("blocks")
     normals, shape, k1, k2, gmag, valid = d.vertex_geometry(
         _read_only(volume.array), volume.spacing, volume.direction, grid_edges, sigma, min_gradient,
         threads,
     )
     del grid_edges
-    clock.lap("derivatives")
-    order, tile_key, tile_first, nb = _face_order(pts, faces, valid, volume.dimensions, threads)
-    if len(order) == 0:
+    clock.lap("derivatives, renumbering aside")
+    if not valid.all():  # faces to drop: sort and renumber the others again
+        if threads > 1:
+            renumbered()  # (the pool's thread is free again)
+        renumbered, tile_key, tile_first, nb = _sorted_faces(pts, faces, valid, dims, threads)
+    if tile_key is None:
         return IsoSurface.empty(f"the isosurface at {iso:g} has no defined normal")
-    start, tiles = _blocks(tile_key, tile_first, len(order), nb)
-    clock.lap("blocks")
-    faces, used = mesh.renumber(_take(threads, faces, order), len(pts))
-    del order
-    clock.lap("renumber")
+    faces, used = renumbered()
+    del renumbered  # (with one thread, it holds the sorted faces)
+    start, tiles = _blocks(tile_key, tile_first, len(faces), nb)
+    clock.lap("renumber, tiles")
     # the per-vertex arrays in the new numbering
     pts, normals, shape, k1, k2, gmag = (
         _take(threads, x, used) for x in (pts, normals, shape, k1, k2, gmag)
