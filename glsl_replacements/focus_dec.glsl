@@ -58,11 +58,16 @@ bool fc_crossingAtEnd()
 // saturated context is then on), pushed behind the hit for the line overlay, and elsewhere the
 // depth that was there before the volume (the far plane over the background). The pass keeps
 // that depth (focus_depth_exit.glsl) and marches two steps past it. With fc_keptDepth 2 (a ray
-// keeps one step along its way: no adaptive sampling) a ray whose kept depth, less the largest
-// push, lies beyond the box met no focus in the final pass, which sought the focus to the box's
-// exit: it ends before its first sample instead of marching through the box to meet nothing.
-// The guard is the push: a hit near the box's back face, pushed behind it, must not end early.
-bool fc_keptDepthMissesFocus()
+// keeps one step along its way: no adaptive sampling) it also saves the march before that depth:
+// a ray whose kept depth, less the largest push, lies beyond the box met no focus in the final
+// pass, which sought the focus to the box's exit, and ends before its first sample; any other
+// ray starts a few steps before the depth, on its own sample lattice (the final pass found no
+// crossing before it, so the first crossing after the start is the same one). The guard is the
+// push: a hit near the box's back face, pushed behind it, must not end early.
+
+// Whole steps from the ray's first sample to the nearest sample the hit can lie behind, less
+// two (called before the ray is lengthened two steps past the depth).
+float fc_stepsBeforeKeptDepth()
 {
   // the push is at most the bias and the slope term at its steepest (facing 0.05, see
   // focus_exit.glsl), with a pixel no smaller than at the hit (the pushed depth is further)
@@ -70,8 +75,60 @@ bool fc_keptDepthMissesFocus()
   bool perspective = in_projectionMatrix[2][3] != 0.0;
   float pixelMM = 2.0 * (perspective ? -endEye.z / endEye.w : 1.0) * in_inverseWindowSize.y / in_projectionMatrix[1][1];
   float behind = (fc_depthBias + fc_depthSlope * pixelMM * 20.0) / (in_sampleDistance * fc_rayStep);
-  float k = floor(g_terminatePointMax - g_currentT - behind) - 2.0;
-  vec3 nearest = g_dataPos + k * g_dirStep;  // the nearest sample the hit can lie behind
+  return floor(g_terminatePointMax - g_currentT - behind) - 2.0;
+}
+
+bool fc_outsideBox(vec3 p)
+{
+  return any(lessThan(p, in_texMin[0])) || any(greaterThan(p, in_texMax[0]));
+}
+
+bool fc_keptDepthMissesFocus(float k)
+{
   return fc_keptDepth == 2 && k > 0.0 &&
-    (any(lessThan(nearest, in_texMin[0])) || any(greaterThan(nearest, in_texMax[0])));
+    fc_outsideBox(g_dataPos + k * g_dirStep);
+}
+
+bool fc_nearStart = false;  // the ray started near the kept depth (fc_startNearDepth)
+
+void fc_startNearDepth(float k)
+{
+  vec3 start = g_dataPos + k * g_dirStep;
+  if (fc_keptDepth != 2 || !(k > 0.0) || fc_outsideBox(start))
+  {
+    return;
+  }
+  // the sample before the start was below the isovalue in the final pass; if it is not, the
+  // depth VTK sampled for this pixel is not the one the final pass wrote: march from the entry
+  float below = fc_value(start - g_dirStep);
+  if (below >= fc_isoN)
+  {
+    return;
+  }
+  fc_nearStart = true;
+  g_dataPos = start;
+  g_currentT += k;
+  fc_belowPos = start - g_dirStep;
+  fc_belowValue = below;
+}
+
+// A ray started near the depth that met no focus there (the depth VTK samples for this pixel
+// differs from the one the final pass wrote, as it can along the silhouette) marches again from
+// the box entry to the box exit, whatever that depth.
+bool fc_restartFromEntry()
+{
+  if (!fc_nearStart)
+  {
+    return false;
+  }
+  fc_nearStart = false;
+  fc_seeking = true;
+  g_exit = false;
+  g_dataPos = g_rayOrigin;
+  g_currentT = 0.0;
+  g_terminatePointMax = 1.0e6;
+  g_terminatePos = g_dataPos + g_terminatePointMax * g_dirStep;
+  fc_belowPos = ip_textureCoords.xyz;
+  fc_belowValue = fc_isoN;
+  return true;
 }

@@ -7,6 +7,10 @@
     }
     if (!fc_hit)
     {
+      if (fc_restartFromEntry())
+      {
+        continue;
+      }
       break;
     }
     fc_hit = false;

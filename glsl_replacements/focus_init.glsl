@@ -9,15 +9,20 @@
   fc_texToView = g_texToView * inverse(in_cellToPoint[0]);
   if (fc_keptDepth != 0)
   {
-    // over the final pass's depth (fc_keptDepthMissesFocus in focus_dec.glsl): two steps past
-    // it, so that the sample after a crossing just behind the depth is inside the ray
-    bool fc_noFocus = fc_keptDepthMissesFocus();
+    // over the final pass's depth (focus_dec.glsl): two steps past it, so that the sample after
+    // a crossing just behind the depth is inside the ray; the rays with no focus end at once,
+    // the others start a few steps before it
+    float fc_k = fc_stepsBeforeKeptDepth();
     g_terminatePos += 2.0 * g_dirStep;
     g_terminatePointMax += 2.0;
-    if (fc_noFocus)
+    if (fc_keptDepthMissesFocus(fc_k))
     {
       g_exit = true;  // FC_NO_FOCUS_EXIT (a test marks these rays)
       fc_seeking = false;
+    }
+    else
+    {
+      fc_startNearDepth(fc_k);
     }
   }
   for (int fc_segment = 0; fc_segment < 2; ++fc_segment)

@@ -115,18 +115,21 @@ def _sphere_view(grid: str):
 
 #: the focus-diffuse pass's early end of a ray that met no focus (focus_init.glsl)
 _EARLY_END = "      g_exit = true;  // FC_NO_FOCUS_EXIT (a test marks these rays)\n"
+_MAGENTA = (255, 0, 255, 255)
 
 
-def _marking_early_ends(monkeypatch) -> None:
-    """The shader with the rays that end early drawn opaque magenta (depth 0) instead."""
+def _marking(monkeypatch, line: str, condition: str = "true") -> None:
+    """The shader with the rays that pass ``line`` of focus_init.glsl (and ``condition`` after
+    it) ended there and drawn opaque magenta (depth 0) instead."""
     real = sa._read
+    mark = (f"      if ({condition}) {{ fc_nearStart = false; g_exit = true; fc_seeking = false;\n"
+            "        fc_focusDepth = 0.0; g_fragColor = vec4(1.0, 0.0, 1.0, 1.0); }\n")
 
     def read(name: str) -> str:
         text = real(name)
         if name == "focus_init.glsl":
-            assert text.count(_EARLY_END) == 1
-            text = text.replace(_EARLY_END, _EARLY_END + "      fc_focusDepth = 0.0;\n"
-                                "      g_fragColor = vec4(1.0, 0.0, 1.0, 1.0);\n")  # fmt: skip
+            assert text.count(line) == 1
+            text = text.replace(line, line + mark)
         return text
 
     monkeypatch.setattr(sa, "_read", read)
@@ -138,10 +141,10 @@ def test_the_focus_diffuse_pass_ends_at_once_exactly_the_rays_without_focus(grid
     the pass): with those rays marked, the marks cover a good share of the image and no pixel
     where the final pass met the focus."""
     volume, scene = _sphere_view(grid)
-    _marking_early_ends(monkeypatch)
+    _marking(monkeypatch, _EARLY_END)
     layers = _diffuse_layers(volume, scene)
     mask = layers["final_mask"]
-    marked = np.all(layers["diffuse"] == (255, 0, 255, 255), axis=-1)
+    marked = np.all(layers["diffuse"] == _MAGENTA, axis=-1)
     assert marked.mean() > 0.3  # (the pass draws only where the volume's box is)
     assert not (marked & mask).any()
 

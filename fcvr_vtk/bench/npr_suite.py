@@ -177,7 +177,7 @@ def _head():
     return load(path) if path.is_dir() else None
 
 
-def _frame_rows(size: int, repeats: int) -> tuple[list[dict], list[dict]]:
+def _frame_rows(size: int, rounds: int) -> tuple[list[dict], list[dict]]:
     """Unstyled against styled frames in one window (the image-space part of each: wall time,
     and the CPU time of its chain), and the heaviest style's chain on its own."""
     from .. import initial_scene
@@ -190,23 +190,29 @@ def _frame_rows(size: int, repeats: int) -> tuple[list[dict], list[dict]]:
         return [], []
     rows, chain = [], []
     with OffscreenRenderer(volume, initial_scene(volume), (size, size)) as r:
-        base = None
+        # rounds through every style, so that a drift of the machine's speed (other users, a
+        # frame's time varies by ±15 % here) falls on all styles alike, not on the one measured
+        # while it lasted; after each switch a frame untimed (a style may rebuild the shader)
+        frames, wall, cpu = ({name: [] for name in FRAME_STYLES} for _ in range(3))
+        passes = {}
+        for _ in range(rounds):
+            for name in FRAME_STYLES:
+                apply_style(r.scene, name)
+                r.set_lines(None)
+                passes[name] = 1 + int(r.scene.style.edges != "none")
+                r.time_frames(1)
+                for _ in range(2):
+                    frames[name] += r.time_frames(1)
+                    styled = r.style_pass.active
+                    wall[name].append(r.style_pass.filter_s if styled else 0.0)
+                    cpu[name].append(r.style_pass.chain_cpu_s if styled else 0.0)
+        base = statistics.median(frames[FRAME_STYLES[0]])
         for name in FRAME_STYLES:
-            apply_style(r.scene, name)
-            r.set_lines(None)
-            r.time_frames(1)
-            frames, wall, cpu = [], [], []
-            for _ in range(repeats):
-                frames += r.time_frames(1)
-                styled = r.style_pass.active
-                wall.append(r.style_pass.filter_s if styled else 0.0)
-                cpu.append(r.style_pass.chain_cpu_s if styled else 0.0)
-            t = statistics.median(frames)
-            base = t if base is None else base
+            t = statistics.median(frames[name])
             rows.append({"style": name, "size": f"{size}²", "frame (s)": t, "× unstyled": t / base,
-                         "image-space wall (ms)": 1000 * statistics.median(wall),
-                         "chain CPU (ms)": 1000 * statistics.median(cpu),
-                         "volume passes": 1 + int(r.scene.style.edges != "none")})  # fmt: skip
+                         "image-space wall (ms)": 1000 * statistics.median(wall[name]),
+                         "chain CPU (ms)": 1000 * statistics.median(cpu[name]),
+                         "volume passes": passes[name]})  # fmt: skip
         # the heaviest style's image-space chain on its own layers (no read-backs)
         apply_style(r.scene, HEAVIEST)
         layers = r.render(layers=True)
@@ -216,7 +222,7 @@ def _frame_rows(size: int, repeats: int) -> tuple[list[dict], list[dict]]:
         chain_of_frames = StyleChain()  # as the window's style pass runs it: buffers reused
         ms, cpu_ms = _median_wall_cpu_ms(
             lambda: chain_of_frames(r.scene.style, final.rgba, mask, layers.focus_diffuse, mask),
-            max(repeats, 7),
+            7,
         )
         t0 = time.perf_counter()
         scene_lines(volume, r.scene)
@@ -279,7 +285,8 @@ def run(quick: bool = False) -> SuiteResult:
     filters = _filter_rows(sizes, repeats)
     compile_rows = _compile_rows()
     hysteresis = _hysteresis_rows(sizes[-1], repeats)
-    frames, chain = _frame_rows(frame_size, 3)
+    rounds = 2 if quick else 4
+    frames, chain = _frame_rows(frame_size, rounds)
     saliency = _saliency_rows(256)
     load_after = _load()
     worst = max(filters, key=lambda row: row["ratio"])
@@ -311,7 +318,10 @@ def run(quick: bool = False) -> SuiteResult:
         tables.append(Table(
             "Styled frames (CT head)", list(frames[0]), frames,
             "One offscreen window; edge styles redraw the shared vtkVolume once more as the "
-            "focus-diffuse layer over the final pass's depth (style_pass.py). Image-space wall: "
+            "focus-diffuse layer over the final pass's depth (style_pass.py). Frame: the median "
+            f"of 2 frames per style in each of {rounds} rounds through all the styles (a frame untimed "
+            "after each switch), so that a drift of the machine's speed falls on every style "
+            "alike; × unstyled: against the No-style median. Image-space wall: "
             "the wall-clock time of the read-backs, the chain and the write-back inside the "
             "frame (perf_counter); chain CPU: the process CPU time (process_time, numba's "
             "threads summed) of the chain alone (the read-backs wait for llvmpipe's threads, "

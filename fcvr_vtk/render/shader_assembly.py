@@ -280,7 +280,7 @@ def uniforms(
     ``kept_depth`` is for the focus-diffuse layer drawn over the depth buffer of the frame's
     final pass: 1 keeps that depth (the rays march two steps past it), 2 also ends at once the
     rays whose depth shows that they met no focus (``fc_keptDepthMissesFocus`` in
-    ``focus_dec.glsl``).
+    ``focus_dec.glsl``) and starts the others a few steps before it (``fc_startNearDepth``).
     """
     return {
         "fc_iso": float(iso),

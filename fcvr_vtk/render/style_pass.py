@@ -14,7 +14,8 @@ camera and viewport, in layers between the main renderer (layer 0) and the line 
    so that depth is there wherever the focus lies; ``focus_init.glsl``,
    ``focus_depth_exit.glsl``). Its rays skip the context samples, and those whose kept depth
    shows that the final pass met no focus end at once (``fc_keptDepthMissesFocus``,
-   ``focus_dec.glsl``: without that the pass cost a full frame more; docs/npr.md). For the
+   ``focus_dec.glsl``: without that the pass cost a full frame more), the others start a few
+   steps before the kept depth (``fc_startNearDepth``; docs/npr.md has the measurements). For the
    order lines-under-context another renderer draws the context in front of the focus;
    each ``StartEvent`` sets the layer uniforms and its ``EndEvent`` reads the buffer back and
    restores them;
