@@ -92,8 +92,12 @@ def _view_ms(
     ex: LineExtractor, kinds, mode: str = "full", threads: int | None = None
 ) -> tuple[float, float]:
     """Median per-view milliseconds along the camera path (interactive: seeded frame by frame)
-    and the median share of the surface's faces a view visited."""
+    and the median share of the surface's faces a view visited. The path's first view is drawn
+    once untimed, as the window has drawn the first lines before the camera moves: a new
+    extractor's work arrays grow during its first views (about 2× the per-view time on the MR
+    head, median of 8 views)."""
     follow = ex.clone()
+    follow.extract(_path(STEP_DEG)[0], kinds, mode, threads=threads)
     times, visited = [], []
     for camera in _path(STEP_DEG):
         follow.extract(camera, kinds, mode, threads=threads)
@@ -161,7 +165,9 @@ def _stages(data) -> tuple[Table, Table | None]:
         list(rows[0]),
         rows,
         note=(
-            f"Median over {VIEWS} views {STEP_DEG:g}° apart (elevation 20°). Goals (issue 12): "
+            f"Median over {VIEWS} views {STEP_DEG:g}° apart (elevation 20°), after the first "
+            "view drawn once untimed (as the window draws the first lines before the camera "
+            "moves). Goals (issue 12): "
             f"both kinds full ≤ {GOAL_VIEW_MS:g} ms per view on the ~4 M-face CT surface and "
             f"≤ {GOAL_VIEW_SMALL_MS:g} ms on ~0.6 M faces; view-independent ≤ {GOAL_VI_S:g} s on "
             f"the full-size CT, and an isovalue change to the first lines ≤ {GOAL_FIRST_LINES_S:g} s "
