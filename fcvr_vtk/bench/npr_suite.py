@@ -319,8 +319,8 @@ def run(quick: bool = False) -> SuiteResult:
             "Styled frames (CT head)", list(frames[0]), frames,
             "One offscreen window; edge styles redraw the shared vtkVolume once more as the "
             "focus-diffuse layer over the final pass's depth (style_pass.py). Frame: the median "
-            f"of 2 frames per style in each of {rounds} rounds through all the styles (a frame untimed "
-            "after each switch), so that a drift of the machine's speed falls on every style "
+            f"of 2 frames per style in each of {rounds} rounds through all the styles (a frame "
+            "untimed after each switch), so that a drift of the machine's speed falls on every style "
             "alike; × unstyled: against the No-style median. Image-space wall: "
             "the wall-clock time of the read-backs, the chain and the write-back inside the "
             "frame (perf_counter); chain CPU: the process CPU time (process_time, numba's "

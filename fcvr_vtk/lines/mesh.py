@@ -80,8 +80,9 @@ def _place_keys(key, lo, hi, start, at, order):
 
 def counting_order(key: np.ndarray, n_keys: int, threads: int) -> tuple[np.ndarray, np.ndarray]:
     """The stable sorting permutation of ``key`` (values in [0, n_keys)) and where each key's
-    run starts in it (n_keys + 1 entries, the last ``len(key)``), on ``threads`` threads (packets of ``key`` count and place their items, packets in order:
-    the same permutation for any threads)."""
+    run starts in it (n_keys + 1 entries, the last ``len(key)``), on ``threads`` threads:
+    packets of ``key`` count and place their items, packets in order, so the permutation is the
+    same for any threads."""
     parts = packets(len(key), threads)
     counts = np.zeros((len(parts), n_keys), np.int32)
     map_ordered(lambda p: _count_keys(key, *parts[p], counts[p]), range(len(parts)), threads)
