@@ -17,6 +17,18 @@ Pitfalls:
   helper that takes arrays and sits inside a branch of a hot loop (or holds one) can make that
   loop 5–10× slower (measured on the line kernels): keep such branches outside the loop, or
   spell the array writes out in the loop, and time the kernel after every change.
+- big arrays (a few MB and more) are allocated by numpy and passed into the kernels, never
+  allocated inside them. numpy asks the kernel for transparent huge pages on its allocations of
+  4 MB and more (``madvise(MADV_HUGEPAGE)``, before any page is touched); numba's allocator
+  (``malloc``) does not, and where THP is ``madvise`` (the Debian / Ubuntu default) such an
+  array lives on 4 KiB pages: 512 times the page faults when it is first written and a TLB
+  miss every few random reads after (chest CT, when the surface's faces, suggestive candidates
+  and tiles' foreign vertices came from kernels: 100 k page faults in the view-independent
+  stage instead of 73 k, 72 % of its big arrays on huge pages instead of 90 %, and views a
+  quarter slower until the kernel's khugepaged collapsed the pages, minutes later). Where THP
+  is ``always`` or ``never`` the advice changes nothing. A kernel whose output size is known
+  only at its end fills a buffer sized for the worst case and returns the count; the caller
+  keeps a view of the part it filled (the pages beyond are never touched: they cost no memory).
 - OpenMP's workers spin while they wait by default; on a machine shared with other work that
   spinning takes the cores the other workers need (measured: Kuwahara at 256² 180 ms spinning,
   25 ms passive, on a loaded 2-core machine), so the wait policy is passive unless the user set

@@ -4,8 +4,10 @@ parallel edge table against an independent reference, for any number of threads.
 from __future__ import annotations
 
 import dataclasses
+import sys
 
 import numpy as np
+import pytest
 from lines_fixtures import torus_distance
 
 from fcvr_vtk import Volume
@@ -99,9 +101,7 @@ def test_counting_order_is_the_stable_sort_for_any_threads():
 
 
 def _arrays(s: surface.IsoSurface) -> list[np.ndarray]:
-    fields = [getattr(s, f.name) for f in dataclasses.fields(s)]
-    parts = [s.tiles.start, s.tiles.block, s.tiles.neighbours, s.tiles.face_tile]
-    return [x for x in fields if isinstance(x, np.ndarray)] + parts
+    return [x for _, x in _named_arrays(s)]
 
 
 def _nan_sphere() -> Volume:
@@ -165,3 +165,49 @@ def test_aside_runs_beside_the_pool_and_returns_its_result():
     calls = []
     later = aside(lambda: calls.append(1) or len(calls), 1)
     assert calls == [] and later() == 1
+
+
+def _huge_page_advised() -> list[tuple[int, int]]:
+    """The address ranges of this process marked for transparent huge pages (``hg``)."""
+    ranges, span = [], None
+    with open("/proc/self/smaps") as smaps:
+        for line in smaps:
+            head = line.split(maxsplit=1)[0]
+            if "-" in head and not head.endswith(":"):
+                span = tuple(int(x, 16) for x in head.split("-"))
+            elif head == "VmFlags:" and " hg" in f" {line.split(':', 1)[1]}":
+                ranges.append(span)
+    return ranges
+
+
+@pytest.mark.skipif(
+    not (sys.platform.startswith("linux") and np._core.multiarray._get_madvise_hugepage()),
+    reason="numpy asks for transparent huge pages on Linux only (and may be told not to)",
+)
+def test_the_big_surface_arrays_are_on_memory_advised_for_huge_pages():
+    """Every array of 4 MiB or more of a built surface lies in memory advised for huge pages
+    before it was touched (numpy's allocations; numba's are not: faces, the suggestive
+    candidates and the foreign vertices of the tiles once were, 4 KiB pages where THP is
+    ``madvise``)."""
+    period = 16.0
+    axis = np.arange(112, dtype=np.float32) * (2 * np.pi / period)
+    z, y, x = np.meshgrid(axis, axis, axis, indexing="ij")
+    gyroid = np.sin(x) * np.cos(y) + np.sin(y) * np.cos(z) + np.sin(z) * np.cos(x)
+    s = surface.build_surface(Volume(gyroid.astype(np.float32)), 0.0, 2)
+    advised = _huge_page_advised()
+    checked = set()
+    for name, array in _named_arrays(s):
+        if array.nbytes < 1 << 22:
+            continue
+        start = array.__array_interface__["data"][0]
+        lo, hi = -(-start // 4096) * 4096, (start + array.nbytes) // 4096 * 4096
+        covered = sum(max(0, min(b, hi) - max(a, lo)) for a, b in advised)
+        assert covered == hi - lo, name
+        checked.add(name)
+    assert {"faces", "edges", "face_edges", "edge_faces", "shape", "suggestive_faces"} <= checked
+
+
+def _named_arrays(s: surface.IsoSurface) -> list[tuple[str, np.ndarray]]:
+    fields = [(f.name, getattr(s, f.name)) for f in dataclasses.fields(s)]
+    parts = [(f"tiles.{f.name}", getattr(s.tiles, f.name)) for f in dataclasses.fields(s.tiles)]
+    return [(n, x) for n, x in fields + parts if isinstance(x, np.ndarray)]

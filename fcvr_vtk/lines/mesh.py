@@ -306,10 +306,9 @@ def to_world(pts, origin, spacing, direction, out):
 
 
 @kernel
-def hyperbolic_faces(faces, k1, k2):
-    """Faces whose vertices are neither all convex (κ2 ≥ 0) nor all concave (κ1 < 0): the only
-    ones κ_r (which lies between κ2 and κ1) can vanish on, whatever the view."""
-    out = np.empty(faces.shape[0], np.int64)
+def _hyperbolic_faces(faces, k1, k2, out):
+    """The faces whose vertices are neither all convex nor all concave, into ``out``; returns
+    how many."""
     count = 0
     for f in range(faces.shape[0]):
         convex = concave = True
@@ -320,17 +319,22 @@ def hyperbolic_faces(faces, k1, k2):
         if not (convex or concave):
             out[count] = f
             count += 1
-    return out[:count].copy()
+    return count
+
+
+def hyperbolic_faces(faces: np.ndarray, k1: np.ndarray, k2: np.ndarray) -> np.ndarray:
+    """Indices (int64, sorted) of the faces whose vertices are neither all convex (κ2 ≥ 0) nor
+    all concave (κ1 < 0): the only ones κ_r (which lies between κ2 and κ1) can vanish on,
+    whatever the view. (A view of a buffer sized for every face, allocated by numpy: see
+    :mod:`fcvr_vtk.jit`, "big arrays"; the pages beyond the candidates are never touched.)"""
+    out = np.empty(len(faces), np.int64)
+    return out[: _hyperbolic_faces(faces, k1, k2, out)]
 
 
 @kernel
-def renumber(faces, n_vertices):
-    """Vertices renumbered in order of first use by ``faces``: the faces with new numbers and,
-    for each new number, the old one. Neighbouring faces then read neighbouring memory, and
-    vertices no face uses are dropped."""
-    new = np.full(n_vertices, -1, np.int32)
-    old = np.empty(n_vertices, np.int64)
-    out = np.empty_like(faces)
+def _renumber(faces, new, old, out):
+    """:func:`renumber` into ``out`` (the faces), ``old`` (old number of each new one) and
+    ``new`` (all −1 on entry: the new number of each old vertex); returns the vertices used."""
     n = 0
     for f in range(faces.shape[0]):
         for j in range(3):
@@ -340,4 +344,15 @@ def renumber(faces, n_vertices):
                 old[n] = v
                 n += 1
             out[f, j] = new[v]
-    return out, old[:n].copy()
+    return n
+
+
+def renumber(faces: np.ndarray, n_vertices: int) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices renumbered in order of first use by ``faces``: the faces with new numbers and,
+    for each new number, the old one (int64). Neighbouring faces then read neighbouring memory,
+    and vertices no face uses are dropped. (Arrays allocated by numpy: :mod:`fcvr_vtk.jit`,
+    "big arrays".)"""
+    old = np.empty(n_vertices, np.int64)
+    out = np.empty_like(faces)
+    used = _renumber(faces, np.full(n_vertices, -1, np.int32), old, out)
+    return out, old[:used]

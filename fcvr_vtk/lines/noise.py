@@ -80,18 +80,16 @@ class NoiseScale:
     contrast: float
 
 
+def _lattice(shape: tuple[int, ...], stride: int, k: int) -> tuple[int, int, int]:
+    """Samples per axis (z, y, x) of the lattice :func:`_high_pass_samples` visits."""
+    return tuple((n - 1 - 2 * k) // stride + 1 for n in shape)
+
+
 @kernel
-def _high_pass_samples(array, stride, k):
-    """27-point high-pass r, summed |central differences| and plateau flag at the voxels
-    (1 + stride·i, 1 + stride·j, 1 + stride·k) (array order z, y, x)."""
-    nz, ny, nx = array.shape
-    cz = (nz - 1 - 2 * k) // stride + 1
-    cy = (ny - 1 - 2 * k) // stride + 1
-    cx = (nx - 1 - 2 * k) // stride + 1
-    count = cz * cy * cx
-    r = np.empty(count, np.float64)
-    grad = np.empty(count, np.float64)
-    flat = np.empty(count, np.bool_)
+def _high_pass_samples(array, stride, k, cz, cy, cx, r, grad, flat):
+    """27-point high-pass ``r``, summed |central differences| ``grad`` and plateau flag
+    ``flat`` at the voxels (k + stride·i, k + stride·j, k + stride·l) (array order z, y, x;
+    ``cz`` × ``cy`` × ``cx`` of them)."""
     d2 = (1.0, -2.0, 1.0)
     q = 0
     for iz in range(cz):
@@ -120,7 +118,6 @@ def _high_pass_samples(array, stride, k):
                 )
                 flat[q] = same
                 q += 1
-    return r, grad, flat
 
 
 def noise_level(array: np.ndarray) -> float:
@@ -132,7 +129,10 @@ def noise_level(array: np.ndarray) -> float:
         return 0.0
     n = array.size
     stride = max(1, math.ceil((n / SAMPLES) ** (1 / 3)))
-    r, grad, flat = _high_pass_samples(array, stride, DILATION)
+    lattice = _lattice(array.shape, stride, DILATION)
+    count = math.prod(lattice)
+    r, grad, flat = np.empty(count), np.empty(count), np.empty(count, np.bool_)
+    _high_pass_samples(array, stride, DILATION, *lattice, r, grad, flat)
     keep = ~flat
     if not keep.any():
         return 0.0
@@ -142,16 +142,14 @@ def noise_level(array: np.ndarray) -> float:
 
 
 @kernel
-def _edge_steps(array, a, b, stride):
-    """|f(b) − f(a)| for every ``stride``-th grid edge (a, b: voxel (i, j, k) per vertex)."""
-    count = (a.shape[0] + stride - 1) // stride
-    out = np.empty(count, np.float64)
-    for q in range(count):
+def _edge_steps(array, a, b, stride, out):
+    """|f(b) − f(a)| for every ``stride``-th grid edge (a, b: voxel (i, j, k) per vertex) into
+    ``out``."""
+    for q in range(len(out)):
         v = q * stride
         fa = np.float64(array[a[v, 2], a[v, 1], a[v, 0]])
         fb = np.float64(array[b[v, 2], b[v, 1], b[v, 0]])
         out[q] = abs(fb - fa)
-    return out
 
 
 def edge_contrast(array: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
@@ -160,7 +158,9 @@ def edge_contrast(array: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
     if len(a) == 0:
         return 0.0
     stride = max(1, len(a) // SAMPLES)
-    return float(np.median(_edge_steps(array, a, b, stride)))
+    steps = np.empty(-(-len(a) // stride))
+    _edge_steps(array, a, b, stride, steps)
+    return float(np.median(steps))
 
 
 def noise_gain(sigma_voxels: float) -> float:

@@ -110,19 +110,10 @@ def _neighbour_table(coords, out):
 
 
 @kernel
-def vertex_owners(faces, start, n_vertices):
-    """Which tile evaluates each vertex once per view: its owner, the tile of the first face
-    using it. Vertices are numbered in order of first use by the sorted faces, so tile t owns
-    the contiguous run ``own[t]:own[t + 1]``; the other vertices its faces use (owned by an
-    earlier tile, which a view may skip) are ``foreign[foreign_start[t]:foreign_start[t + 1]]``,
-    each once, with their owners in ``foreign_owner``. Returns (own, foreign_start, foreign,
-    foreign_owner)."""
+def _vertex_owners(faces, start, owner, stamp, own, foreign_start, foreign):
+    """:func:`vertex_owners` into the given arrays (``stamp`` all −1 on entry; ``foreign``
+    sized for every face corner); returns how many foreign entries there are."""
     count = len(start) - 1
-    own = np.empty(count + 1, np.int64)
-    owner = np.empty(n_vertices, np.int32)
-    stamp = np.full(n_vertices, -1, np.int32)
-    foreign = np.empty(3 * faces.shape[0], np.int32)
-    foreign_start = np.empty(count + 1, np.int64)
     used = n = 0
     for t in range(count):
         own[t] = used
@@ -140,7 +131,27 @@ def vertex_owners(faces, start, n_vertices):
                     n += 1
     own[count] = used
     foreign_start[count] = n
-    foreign_owner = np.empty(n, np.int32)
-    for i in range(n):
-        foreign_owner[i] = owner[foreign[i]]
-    return own, foreign_start, foreign[:n].copy(), foreign_owner
+    return n
+
+
+def vertex_owners(
+    faces: np.ndarray, start: np.ndarray, n_vertices: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Which tile evaluates each vertex once per view: its owner, the tile of the first face
+    using it. Vertices are numbered in order of first use by the sorted faces, so tile t owns
+    the contiguous run ``own[t]:own[t + 1]``; the other vertices its faces use (owned by an
+    earlier tile, which a view may skip) are ``foreign[foreign_start[t]:foreign_start[t + 1]]``,
+    each once, with their owners in ``foreign_owner``. Returns (own, foreign_start, foreign,
+    foreign_owner). (Arrays allocated by numpy, :mod:`fcvr_vtk.jit` "big arrays"; ``foreign``
+    is a view of a buffer sized for every face corner, whose pages beyond it are never
+    touched.)"""
+    count = len(start) - 1
+    owner = np.empty(n_vertices, np.int32)
+    own = np.empty(count + 1, np.int64)
+    foreign_start = np.empty(count + 1, np.int64)
+    foreign = np.empty(3 * len(faces), np.int32)
+    n = _vertex_owners(
+        faces, start, owner, np.full(n_vertices, -1, np.int32), own, foreign_start, foreign
+    )
+    foreign = foreign[:n]
+    return own, foreign_start, foreign, owner.take(foreign)
