@@ -56,8 +56,9 @@ GOAL_VI_S = 2.0
 GOAL_FIRST_LINES_S = 3.0
 GOAL_SCALING = 1.7
 GOAL_MEMORY = "4 × volume + 300 MB"
-#: fresh processes whose median first lines a scan's row reports
-FIRST_RUNS = 3
+#: fresh processes whose median first lines a scan's row reports (the stage's time varies from
+#: one to the next with the cost of the memory it touches first, which the machine sets)
+FIRST_RUNS = 5
 THRESHOLDS = (MIN_ANGLE_DEG, MIN_STRENGTH)
 
 
@@ -108,12 +109,14 @@ def _view_ms(
 
 def _first_in_new_processes(path: Path, iso: float) -> dict:
     """The median (by first lines) of :data:`FIRST_RUNS` :func:`.lines_process.first_lines`
-    runs, with the range of their first lines and the largest of their peaks."""
+    runs, with the ranges of their stages and first lines and the largest of their peaks."""
     runs = sorted(
         (first_lines(str(path), iso) for _ in range(FIRST_RUNS)), key=lambda r: r["first_lines_s"]
     )
     median = dict(runs[len(runs) // 2])
     median["first_lines_range"] = (runs[0]["first_lines_s"], runs[-1]["first_lines_s"])
+    stages = [r["stage_s"] for r in runs]
+    median["stage_range"] = (min(stages), max(stages))
     median["peak_bytes"] = max(r["peak_bytes"] for r in runs)
     return median
 
@@ -140,6 +143,9 @@ def _stages(data) -> tuple[Table, Table | None]:
             "σ mm": surface.sigma,
             "view-indep. s": first["stage_s"],
             "view-indep. CPU s": first["stage_cpu_s"],
+            "view-indep. range s": "{:.2f}–{:.2f}".format(*first["stage_range"])
+            if path is not None
+            else "—",
             "iso → first lines s": first["first_lines_s"],
             "first lines range s": "{:.2f}–{:.2f}".format(*first["first_lines_range"])
             if path is not None
@@ -177,7 +183,7 @@ def _stages(data) -> tuple[Table, Table | None]:
             "CPU), first lines and peak memory are the first isovalue a user sees, in a fresh "
             "process (kernels warmed up from the on-disk cache as the window does at start-up, "
             f"the scan loaded, then both stages), the median of {FIRST_RUNS} such processes "
-            "(range: their fastest and slowest first lines; peak: their largest); the "
+            "(ranges: their fastest and slowest stages and first lines; peak: their largest); the "
             "synthetic tori are measured in this process. σ: the derivative scale chosen from "
             "the noise level (fcvr_vtk.lines.noise). Faces visited: the faces of the "
             "tiles the face-cluster hierarchy (normal cones of blocks, then of their tiles) "

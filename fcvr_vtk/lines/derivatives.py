@@ -185,9 +185,12 @@ def _derivatives(s, lo, dims, c, g, h):
 
 
 @kernel
-def _slab_geometry(s, lo, dims, ids, a, b, t, m, min_gradient, normals, shape, k1, k2, gmag, ok):
+def _slab_geometry(
+    s, lo, dims, ids, a, b, t, slot, m, min_gradient, normals, shape, k1, k2, gmag, ok
+):
     """Normal, geometry tensor, κ1 ≥ κ2, |∇f| and validity at the vertices ``ids`` of one slab
-    from its smoothed box ``s``; ``m`` maps index-space derivatives to world (mm)."""
+    from its smoothed box ``s``, into the rows ``slot[u]`` of the outputs for vertex u (none
+    where it is −1); ``m`` maps index-space derivatives to world (mm)."""
     ga, ha = np.empty(3), np.empty(6)
     gb, hb = np.empty(3), np.empty(6)
     gi, hi = np.empty(3), np.empty(6)
@@ -201,10 +204,13 @@ def _slab_geometry(s, lo, dims, ids, a, b, t, m, min_gradient, normals, shape, k
         for c in range(3):
             diagonal = diagonal and (r == c or m[r, c] == 0)
     for q in range(len(ids)):
-        v = ids[q]
-        _derivatives(s, lo, dims, a[v], ga, ha)
-        _derivatives(s, lo, dims, b[v], gb, hb)
-        tv = t[v]
+        u = ids[q]
+        v = slot[u]
+        if v < 0:
+            continue
+        _derivatives(s, lo, dims, a[u], ga, ha)
+        _derivatives(s, lo, dims, b[u], gb, hb)
+        tv = t[u]
         for c in range(3):
             gi[c] = ga[c] + tv * (gb[c] - ga[c])
         for c in range(6):
@@ -269,7 +275,7 @@ def _slab_geometry(s, lo, dims, ids, a, b, t, m, min_gradient, normals, shape, k
 
 @kernel
 def _columns_geometry(
-    array, order, start, first, last, a, b, t, reach, wx, wy, wz, m, min_gradient,
+    array, order, start, first, last, a, b, t, slot, reach, wx, wy, wz, m, min_gradient,
     normals, shape, k1, k2, gmag, ok,
 ):
     """:func:`_slab_geometry` of the columns ``first``…``last − 1``: column c's vertices are
@@ -294,7 +300,9 @@ def _columns_geometry(
             hi[k] = min(hi[k] + STENCIL, dims[k] - 1)
         box = np.empty((hi[2] - lo[2] + 1, hi[1] - lo[1] + 1, hi[0] - lo[0] + 1), np.float32)
         _smooth_box(array, lo, reach, wx, wy, wz, box)
-        _slab_geometry(box, lo, dims, ids, a, b, t, m, min_gradient, normals, shape, k1, k2, gmag, ok)
+        _slab_geometry(
+            box, lo, dims, ids, a, b, t, slot, m, min_gradient, normals, shape, k1, k2, gmag, ok
+        )
 
 
 @kernel
@@ -324,11 +332,13 @@ def vertex_edges(pts: np.ndarray, dims) -> tuple[tuple, list]:
 
 
 def vertex_geometry(
-    array, spacing, direction, edges, sigma: float, min_gradient: float, threads: int
+    array, spacing, direction, edges, slot, count: int, sigma: float, min_gradient: float,
+    threads: int,
 ):
-    """Normals (N, 3), geometry tensors (N, 6), κ1, κ2, |∇f| (float32) and validity (bool) at
+    """Normals (M, 3), geometry tensors (M, 6), κ1, κ2, |∇f| (float32) and validity (bool) at
     the vertices on the grid ``edges`` (a, b, t of :func:`vertex_edges`) of a volume ``array``
-    (z, y, x).
+    (z, y, x), the values of vertex u in row ``slot[u]`` of ``count`` rows (none where it is
+    −1): the surface's own numbering, so that no pass gathers them into it afterwards.
 
     ``sigma`` is the derivative scale in mm (0: raw central differences); packets of columns
     run on ``threads`` threads. Non-finite voxels within a stencil's reach make the vertex
@@ -339,31 +349,31 @@ def vertex_geometry(
     n = len(t)
     weights = [gaussian_weights(sigma / s if sigma > 0 else 0.0) for s in spacing]
     reach = np.array([(len(w) - 1) // 2 for w in weights], np.int64)
-    count = -(-nz // SLAB) * -(-ny // COLUMN) * -(-nx // COLUMN)
+    columns = -(-nz // SLAB) * -(-ny // COLUMN) * -(-nx // COLUMN)
     keys = np.empty(n, np.int64)
     map_ordered(
         lambda p: _column_keys(a[p[0] : p[1]], ny, nx, keys[p[0] : p[1]]),
         packets(n, threads),
         threads,
     )
-    order, start = counting_order(keys, count, threads)
+    order, start = counting_order(keys, columns, threads)
     del keys
     m = world_matrix(spacing, direction)
-    normals = np.empty((n, 3), np.float32)
-    shape = np.empty((n, 6), np.float32)
-    k1, k2, gmag = (np.empty(n, np.float32) for _ in range(3))
-    ok = np.empty(n, np.bool_)
+    normals = np.empty((count, 3), np.float32)
+    shape = np.empty((count, 6), np.float32)
+    k1, k2, gmag = (np.empty(count, np.float32) for _ in range(3))
+    ok = np.empty(count, np.bool_)
     # packets of whole columns with about equal numbers of vertices
     parts = max(1, min(PACKETS, n // MIN_PACKET))
     cuts = np.searchsorted(start, [round(p * n / parts) for p in range(parts + 1)])
-    cuts[0], cuts[-1] = 0, count
+    cuts[0], cuts[-1] = 0, columns
     column_packets = [(int(p), int(q)) for p, q in zip(cuts[:-1], cuts[1:]) if q > p]
 
-    def columns(packet: tuple[int, int]) -> None:
+    def run(packet: tuple[int, int]) -> None:
         _columns_geometry(
-            array, order, start, packet[0], packet[1], a, b, t, reach, *weights, m,
+            array, order, start, packet[0], packet[1], a, b, t, slot, reach, *weights, m,
             min_gradient, normals, shape, k1, k2, gmag, ok,
         )
 
-    map_ordered(columns, column_packets, threads)
+    map_ordered(run, column_packets, threads)
     return normals, shape, k1, k2, gmag, ok

@@ -289,15 +289,17 @@ def edges(faces: np.ndarray, n_vertices: int, threads: int):
 
 
 @kernel
-def to_world(pts, origin, spacing, direction, out):
-    """Index coordinates (N, 3) → world mm into ``out`` (float32): origin + D (ijk ∘ spacing);
-    returns the float32 corners (low, high) of the points' bounding box."""
+def to_world(pts, index, origin, spacing, direction, out):
+    """Index coordinates of the points ``pts[index]`` → world mm into ``out`` (float32):
+    origin + D (ijk ∘ spacing); returns the float32 corners (low, high) of their bounding
+    box."""
     low = np.full(3, np.inf, np.float32)
     high = np.full(3, -np.inf, np.float32)
-    for v in range(pts.shape[0]):
-        x = pts[v, 0] * spacing[0]
-        y = pts[v, 1] * spacing[1]
-        z = pts[v, 2] * spacing[2]
+    for v in range(index.shape[0]):
+        p = index[v]
+        x = pts[p, 0] * spacing[0]
+        y = pts[p, 1] * spacing[1]
+        z = pts[p, 2] * spacing[2]
         for r in range(3):
             out[v, r] = origin[r] + direction[r, 0] * x + direction[r, 1] * y + direction[r, 2] * z
             low[r] = min(low[r], out[v, r])
@@ -347,12 +349,13 @@ def _renumber(faces, new, old, out):
     return n
 
 
-def renumber(faces: np.ndarray, n_vertices: int) -> tuple[np.ndarray, np.ndarray]:
-    """Vertices renumbered in order of first use by ``faces``: the faces with new numbers and,
-    for each new number, the old one (int64). Neighbouring faces then read neighbouring memory,
-    and vertices no face uses are dropped. (Arrays allocated by numpy: :mod:`fcvr_vtk.jit`,
-    "big arrays".)"""
+def renumber(faces: np.ndarray, n_vertices: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Vertices renumbered in order of first use by ``faces``: the faces with new numbers, for
+    each new number the old one (int64) and for each old number the new one (int32, −1 for a
+    vertex no face uses: such vertices are dropped). Neighbouring faces then read neighbouring
+    memory. (Arrays allocated by numpy: :mod:`fcvr_vtk.jit`, "big arrays".)"""
     old = np.empty(n_vertices, np.int64)
+    new = np.full(n_vertices, -1, np.int32)
     out = np.empty_like(faces)
-    used = _renumber(faces, np.full(n_vertices, -1, np.int32), old, out)
-    return out, old[:used]
+    used = _renumber(faces, new, old, out)
+    return out, old[:used], new

@@ -20,15 +20,20 @@ Every pass runs on the extractor's threads, in packets whose results do not depe
 there are: the counting sorts and the edge table count per packet, lay the buckets out per
 range of keys and place per packet (:mod:`.mesh`), so the surface is bitwise the same for any
 number of threads. The first-use renumbering is inherently sequential (0.06–0.1 s on the
-3.9 M-face chest CT): it runs on one thread while the others measure the derivatives, on the
-faces sorted as if every vertex were valid, and is done again after them only when some vertex
-is not (faces next to NaN voxels or a vanishing gradient are dropped). What is left on the
-calling thread is a few numpy calls; ``IsoSurface.phases`` records wall and CPU per phase.
+3.9 M-face chest CT): it runs on one thread while the others find the vertices' grid edges and
+the noise level, on the faces sorted as if every vertex were valid, so that the derivatives
+write each vertex's geometry straight into its row of the surface (no gather of 100 MB of
+per-vertex arrays afterwards: memory touched for the first time is what this stage pays most
+for after the arithmetic, 0.3–1 s per GB measured on a virtual machine). The faces are sorted
+and renumbered again after the derivatives only when some vertex is not valid (faces next to
+NaN voxels or a vanishing gradient are dropped). What is left on the calling thread is a few
+numpy calls; ``IsoSurface.phases`` records wall and CPU per phase.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import threading
 import time
 
 import numpy as np
@@ -45,6 +50,8 @@ __all__ = ["IsoSurface", "build_surface", "BLOCK"]
 
 #: edge length, in cells, of a work-packet block
 BLOCK = 16
+#: held while VTK's default cell storage is switched to 32 bits (:func:`_mesh`)
+_CELL_STORAGE = threading.Lock()
 
 
 @dataclasses.dataclass
@@ -213,16 +220,20 @@ def _check(volume: Volume, iso: float) -> str:
 
 def _mesh(array: np.ndarray, iso: float, threads: int) -> tuple[np.ndarray, np.ndarray]:
     """Flying-edges isosurface of ``array`` (z, y, x; finite) in index coordinates: points
-    (N, 3) float32, faces (F, 3) int32.
+    (N, 3) float32, faces (F, 3) int32 (views of VTK's own arrays).
 
     The filter runs on an index-space copy of the geometry (unit spacing, no direction) so that
     each vertex's grid edge can be read off its coordinates. Non-finite voxels are set below the
     isovalue for the filter; the faces next to them are dropped later, when their derivatives come
-    out non-finite.
+    out non-finite. Its triangles are stored with 32-bit vertex ids (VTK's cell arrays take
+    the storage of :meth:`vtkCellArray.SetDefaultStorageIs64Bit` when they are made): half the
+    memory of 64-bit ids, and the faces need no narrowing copy (on the chest CT: 47 MB instead
+    of 94 MB touched for the first time, and 47 + 24 MB of copies fewer). Other threads making
+    cell arrays meanwhile get 32-bit storage too, which every VTK algorithm accepts.
     """
     from vtkmodules.util import numpy_support
     from vtkmodules.vtkCommonCore import vtkSMPTools
-    from vtkmodules.vtkCommonDataModel import vtkImageData
+    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkImageData
     from vtkmodules.vtkFiltersCore import vtkFlyingEdges3D
 
     image = vtkImageData()
@@ -236,26 +247,19 @@ def _mesh(array: np.ndarray, iso: float, threads: int) -> tuple[np.ndarray, np.n
     fe.ComputeNormalsOff()
     fe.ComputeGradientsOff()
     fe.ComputeScalarsOff()
-    fe.Update()
+    with _CELL_STORAGE:
+        wide = vtkCellArray.GetDefaultStorageIs64Bit()
+        vtkCellArray.SetDefaultStorageIs64Bit(False)
+        try:
+            fe.Update()
+        finally:
+            vtkCellArray.SetDefaultStorageIs64Bit(wide)
     out = fe.GetOutput()
     if out.GetNumberOfCells() == 0:
         return np.zeros((0, 3), np.float32), np.zeros((0, 3), np.int32)
-    # VTK's arrays copied out (its vertex ids narrowed to int32) in packets: numpy's casts
-    # release the GIL
-    vtk_pts = numpy_support.vtk_to_numpy(out.GetPoints().GetData())
+    pts = numpy_support.vtk_to_numpy(out.GetPoints().GetData())
     conn = numpy_support.vtk_to_numpy(out.GetPolys().GetConnectivityArray())
-    pts = np.empty(vtk_pts.shape, vtk_pts.dtype)
-    faces = np.empty((len(conn) // 3, 3), np.int32)
-    copies = [(pts, vtk_pts), (faces.reshape(-1), conn)]
-    _run(
-        threads,
-        (
-            lambda dst=dst, src=src, lo=lo, hi=hi: np.copyto(dst[lo:hi], src[lo:hi], "unsafe")
-            for dst, src in copies
-            for lo, hi in packets(len(src), threads)
-        ),
-    )
-    return pts, faces
+    return pts, conn.astype(np.int32, copy=False).reshape(-1, 3)
 
 
 class _Clock:
@@ -384,8 +388,15 @@ def build_surface(
         return IsoSurface.empty(f"the volume has no isosurface at {iso:g}")
     lo, hi = volume.value_range
     min_gradient = 1e-6 * (hi - lo) / max(volume.spacing)
+    dims = volume.dimensions
+    # the faces in block order, renumbered on one thread while the others find the vertices'
+    # grid edges and the noise level: the final order when every vertex comes out valid
+    renumbered, tile_key, tile_first, nb = _sorted_faces(
+        pts, faces, np.ones(len(pts), np.bool_), dims, threads
+    )
+    clock.lap("blocks")
     # the noise level (of the volume) beside the vertices' grid edges (of the mesh)
-    grid_edges, edge_packets = d.vertex_edges(pts, volume.dimensions)
+    grid_edges, edge_packets = d.vertex_edges(pts, dims)
     _run(threads, edge_packets)
     noise = None
     if sigma is None:
@@ -396,49 +407,48 @@ def build_surface(
         noise = noise_scale(level, contrast, volume.spacing)
         sigma = noise.sigma
     del finite
-    clock.lap("grid edges, noise")
+    sorted_faces, used, slot = renumbered()
+    del renumbered  # (with one thread, it holds the sorted faces)
+    clock.lap("grid edges, noise, renumbering aside")
     sigma = float(sigma)
-    # the faces in block order, renumbered on one thread while the others measure the
-    # derivatives: the final order when every vertex comes out valid (no face is dropped)
-    dims = volume.dimensions
-    renumbered, tile_key, tile_first, nb = _sorted_faces(
-        pts, faces, np.ones(len(pts), np.bool_), dims, threads
-    )
-    clock.lap("blocks")
+    # the geometry measured straight into the surface's numbering
     normals, shape, k1, k2, gmag, valid = d.vertex_geometry(
-        _read_only(volume.array), volume.spacing, volume.direction, grid_edges, sigma, min_gradient,
-        threads,
+        _read_only(volume.array), volume.spacing, volume.direction, grid_edges, slot, len(used),
+        sigma, min_gradient, threads,
     )
     del grid_edges
-    clock.lap("derivatives, renumbering aside")
+    clock.lap("derivatives")
     if not valid.all():  # faces to drop: sort and renumber the others again
-        if threads > 1:
-            renumbered()  # (the pool's thread is free again)
-        renumbered, tile_key, tile_first, nb = _sorted_faces(pts, faces, valid, dims, threads)
-    if tile_key is None:
-        return IsoSurface.empty(f"the isosurface at {iso:g} has no defined normal")
-    faces, used = renumbered()
-    del renumbered  # (with one thread, it holds the sorted faces)
+        ok = np.zeros(len(pts), np.bool_)
+        ok[used] = valid
+        renumbered, tile_key, tile_first, nb = _sorted_faces(pts, faces, ok, dims, threads)
+        if tile_key is None:
+            return IsoSurface.empty(f"the isosurface at {iso:g} has no defined normal")
+        sorted_faces, kept, _ = renumbered()
+        del renumbered
+        rows = slot[kept]  # (their rows in the first numbering)
+        normals, shape, k1, k2, gmag = (
+            _take(threads, x, rows) for x in (normals, shape, k1, k2, gmag)
+        )
+        used = kept
+    faces = sorted_faces
+    del sorted_faces
     start, tiles = _blocks(tile_key, tile_first, len(faces), nb)
-    clock.lap("renumber, tiles")
-    # the per-vertex arrays in the new numbering
-    pts, normals, shape, k1, k2, gmag = (
-        _take(threads, x, used) for x in (pts, normals, shape, k1, k2, gmag)
-    )
-    points = np.empty((len(pts), 3), np.float32)
+    clock.lap("renumber again, tiles")
+    points = np.empty((len(used), 3), np.float32)
     geometry = [np.asarray(x, float) for x in (volume.origin, volume.spacing, volume.direction)]
     corners = _run(
         threads,
         (
-            lambda lo=lo, hi=hi: mesh.to_world(pts[lo:hi], *geometry, points[lo:hi])
-            for lo, hi in packets(len(pts), threads)
+            lambda lo=lo, hi=hi: mesh.to_world(pts, used[lo:hi], *geometry, points[lo:hi])
+            for lo, hi in packets(len(used), threads)
         ),
     )
     del pts
     low = np.min([c[0] for c in corners], axis=0)
     high = np.max([c[1] for c in corners], axis=0)
     feature = float(np.linalg.norm(high - low) / 2) or 1.0
-    clock.lap("vertex gather")
+    clock.lap("world points")
 
     def median() -> float:
         return float(np.median(gmag)) or 1.0
