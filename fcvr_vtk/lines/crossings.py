@@ -95,8 +95,10 @@ def radial(p3, n3, s6, k1, k2, v, e, sp):
     return _radial_at(x, y, z, nx, ny, nz, nd, s6, k1, k2, v)
 
 
-#: bits of the per-vertex flags of a view: n·v ≥ 0, n·v ≥ the near bound, κ_r ≥ 0
-FACING, NEAR, RADIAL = 1, 2, 4
+#: bits of the per-vertex flags of a view: n·v ≥ 0, n·v ≥ the near bound, κ_r ≥ 0 (and the
+#: positions of the two sign bits, for :func:`_code`)
+FACING_SHIFT, RADIAL_SHIFT = 0, 2
+FACING, NEAR, RADIAL = 1 << FACING_SHIFT, 2, 1 << RADIAL_SHIFT
 
 
 @inline
@@ -123,9 +125,11 @@ def _evaluate_facing(p3, n3, v, e, sp, flags, facings):
 
 
 @inline
-def _code(fa, fb, fc, bit):
-    """Sign pattern (1 bit per vertex) of the flag ``bit`` at a face's three vertices."""
-    return (fa & bit != 0) | ((fb & bit != 0) << 1) | ((fc & bit != 0) << 2)
+def _code(fa, fb, fc, shift):
+    """Sign pattern (1 bit per vertex) of the flag bit ``1 << shift`` at a face's three
+    vertices. Shifts and masks only: comparisons to 0 and shifted booleans made the tile pass
+    ~2 ms slower on the chest CT (measured)."""
+    return ((fa >> shift) & 1) | (((fb >> shift) & 1) << 1) | (((fc >> shift) & 1) << 2)
 
 
 @kernel
@@ -183,13 +187,13 @@ def tile_segments(tiles, visited, contour_on, suggestive_on, own_start, foreign_
         # this loop ~10× slower (measured; jit.py, pitfalls)
         for f in range(tile_start[t], tile_start[t + 1]):
             fa, fb, fc = flags[faces[f, 0]], flags[faces[f, 1]], flags[faces[f, 2]]
-            code = _code(fa, fb, fc, FACING)
+            code = _code(fa, fb, fc, FACING_SHIFT)
             if contour and code != 0 and code != 7:
                 c_start[nc] = face_edges[f, _LEAVE[code]]
                 c_end[nc] = face_edges[f, _ENTER[code]]
                 c_face[nc] = f
                 nc += 1
-            code = _code(fa, fb, fc, RADIAL)
+            code = _code(fa, fb, fc, RADIAL_SHIFT)
             if (suggestive and code != 0 and code != 7 and (fa | fb | fc) & NEAR
                     and candidate[f]):
                 s_start[ns] = face_edges[f, _LEAVE[code]]
