@@ -88,7 +88,7 @@ def polylines(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Chain segments ``start[i] → end[i]`` (node numbers) into polylines: VTK
     ``(offsets, connectivity)``. Polyline c is ``connectivity[offsets[c]:offsets[c + 1]]``; a
-    closed loop repeats its first node at its end. ``work`` (int64, 2 · n_nodes + m for m
+    closed loop repeats its first node at its end. ``work`` (int32, 2 · n_nodes + m for m
     segments) and ``marks`` (bool, 3 m) are scratch, allocated when not given: a caller that
     chains every view passes the same ones (fresh pages cost more than the chaining's reads
     of them)."""
@@ -96,7 +96,7 @@ def polylines(
     if m == 0:
         return np.zeros(1, np.int64), np.zeros(0, np.int64)
     if work is None or marks is None:
-        work, marks = np.empty(2 * n_nodes + m, np.int64), np.empty(3 * m, np.bool_)
+        work, marks = np.empty(2 * n_nodes + m, np.int32), np.empty(3 * m, np.bool_)
     return _chain(start, end, n_nodes, work, marks)
 
 
@@ -113,10 +113,10 @@ def _drop_short(offsets, conn, points, strength, min_length):
                 d += (np.float64(points[b, k]) - points[a, k]) ** 2
             length += math.sqrt(d)
         keep[c] = length >= min_length
-    local = np.full(len(points), -1, np.int64)
+    local = np.full(len(points), -1, np.int32)
     new_offsets = np.zeros(n_lines + 1, np.int64)
     new_conn = np.empty(len(conn), np.int64)
-    old = np.empty(len(points), np.int64)
+    old = np.empty(len(points), np.int32)
     lines = n = used = 0
     for c in range(n_lines):
         if not keep[c]:

@@ -271,7 +271,7 @@ class LineExtractor:
             gradient = gradient[0] if gradient else _NO_GRADIENT
             face = face.copy()  # they outlive the view, as the next one's seeds
             m = len(start)
-            node_edge = scratch.buffer(f"node edge {kind}", 2 * m, np.int64)
+            node_edge = scratch.buffer(f"node edge {kind}", 2 * m, np.int32)
             first, last = (scratch.buffer(f"{s} {kind}", m, np.int32) for s in ("first", "last"))
             count = crossings.number(start, end, scratch.node_of(kind), node_edge, first, last)
             node_edge = node_edge[:count]
@@ -295,7 +295,7 @@ class LineExtractor:
                 start, end, face = crossings.kept(ok, start, end, face)
             m, n = len(start), len(points)
             lines = chain.polylines(
-                start, end, n, scratch.buffer(f"chain {kind}", 2 * n + m, np.int64),
+                start, end, n, scratch.buffer(f"chain {kind}", 2 * n + m, np.int32),
                 scratch.buffer(f"marks {kind}", 3 * m, np.bool_),
             )
             if ok is not None:
