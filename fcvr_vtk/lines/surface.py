@@ -398,6 +398,7 @@ def build_surface(
     # the noise level (of the volume) beside the vertices' grid edges (of the mesh)
     grid_edges, edge_packets = d.vertex_edges(pts, dims)
     _run(threads, edge_packets)
+    del edge_packets  # (they hold the grid edges, 63 MB on the chest CT, past their last use)
     noise = None
     if sigma is None:
         level, contrast = _run(
@@ -444,7 +445,7 @@ def build_surface(
             for lo, hi in packets(len(used), threads)
         ),
     )
-    del pts
+    del pts, used, slot  # (the stage's peak memory comes next, in the edge table)
     low = np.min([c[0] for c in corners], axis=0)
     high = np.max([c[1] for c in corners], axis=0)
     feature = float(np.linalg.norm(high - low) / 2) or 1.0
