@@ -4,7 +4,7 @@ parallel edge table against an independent reference, for any number of threads.
 from __future__ import annotations
 
 import dataclasses
-import sys
+import os
 
 import numpy as np
 import pytest
@@ -181,8 +181,12 @@ def _huge_page_advised() -> list[tuple[int, int]]:
 
 
 @pytest.mark.skipif(
-    not (sys.platform.startswith("linux") and np._core.multiarray._get_madvise_hugepage()),
-    reason="numpy asks for transparent huge pages on Linux only (and may be told not to)",
+    not (
+        os.path.exists("/sys/kernel/mm/transparent_hugepage/enabled")
+        and np._core.multiarray._get_madvise_hugepage()
+    ),
+    reason="a Linux kernel with transparent huge pages, and numpy asking for them (it may be "
+    "told not to)",
 )
 def test_the_big_surface_arrays_are_on_memory_advised_for_huge_pages():
     """Every array of 4 MiB or more of a built surface lies in memory advised for huge pages
