@@ -30,7 +30,8 @@ import numpy as np
 from ..jit import inline, kernel
 
 __all__ = ["CONTOUR", "SUGGESTIVE", "W2_MIN", "FACING", "NEAR", "RADIAL", "tile_segments",
-           "number", "node_segments", "contour_nodes", "suggestive_nodes", "kept"]
+           "number", "node_segments", "contour_nodes", "irregular_edges", "suggestive_nodes",
+           "kept"]
 
 CONTOUR, SUGGESTIVE = 0, 1
 #: |w|² below which the view is along the normal and the radial direction is undefined
@@ -326,10 +327,25 @@ def _unsegmented_gradient(faces, f, points, normals, shape, k1, k2, e, sp, value
 
 
 @kernel
-def suggestive_nodes(edges, edge_faces, faces, node_edge, node_from, node_to, segment_face,
-                     segment_gradient, lo, hi, points, normals, shape, k1, k2, e, sp, values,
-                     face_tile, visited, min_sin, min_strength, unit, out_points, out_strength,
-                     out_ok):
+def irregular_edges(face_edges, counts, out):
+    """Sets bit ``e & 7`` of ``out[e >> 3]`` (uint8, (E + 7) // 8, all 0) for each mesh edge
+    ``e`` that is not a side of exactly two triangles (a side of the mesh's boundary, or of a
+    fin of three and more); ``counts`` (uint8 per edge, all 0) is scratch. Both come from numpy
+    (huge pages, :mod:`fcvr_vtk.jit`)."""
+    for f in range(face_edges.shape[0]):
+        for j in range(3):
+            e = face_edges[f, j]
+            counts[e] = min(counts[e] + 1, 3)
+    for e in range(len(counts)):
+        if counts[e] != 2:
+            out[e >> 3] |= np.uint8(1 << (e & 7))
+
+
+@kernel
+def suggestive_nodes(edges, edge_faces, irregular, faces, node_edge, node_from, node_to,
+                     segment_face, segment_gradient, lo, hi, points, normals, shape, k1, k2, e,
+                     sp, values, face_tile, visited, min_sin, min_strength, unit, out_points,
+                     out_strength, out_ok):
     """Crossing points of κ_r = 0 on nodes [lo, hi), their strength D_ŵ κ_r · ``unit`` and whether
     they pass DeCarlo et al.'s (2003) tests: D_w κ_r > 0, n·v ≥ sin θ_c and strength ≥ t_d.
 
@@ -341,10 +357,17 @@ def suggestive_nodes(edges, edge_faces, faces, node_edge, node_from, node_to, se
     (a triangle the front pre-test dropped) it is computed here, from :func:`tile_segments`'
     κ_r where it computed one this view (on the faces of ``visited`` tiles) or the same
     computation. Every node lies on a segment's triangle, so κ_r at the edge's ends is known.
+
+    Where a segment starts and another ends at a node whose edge is a side of exactly two
+    triangles (not ``irregular``, :func:`irregular_edges`), those two segments' triangles are
+    the edge's two (a triangle holds one segment), so the edge's row of ``edge_faces`` is not
+    read: a scattered read per node, ~2 ms of ~28 on the chest CT, against a bit of a 0.7 MB
+    map that stays in the cache. The two terms are then summed in the segments' order rather
+    than ``edge_faces``' order, with the same bits: adding the first to 0 is exact, and the one
+    rounded addition, of the two terms, is commutative.
     """
     for k in range(lo, hi):
         edge = node_edge[k]
-        side_count = 1 if edge_faces[edge, 1] == edge_faces[edge, 0] else 2
         a, b = edges[edge, 0], edges[edge, 1]
         t = _fraction(np.float64(values[a]), np.float64(values[b]))
         px, py, pz = _lerp(points, a, b, t)
@@ -363,7 +386,16 @@ def suggestive_nodes(edges, edge_faces, faces, node_edge, node_from, node_to, se
         wx, wy, wz = wx / w, wy / w, wz / w
         along = area = 0.0
         s0, s1 = node_from[k], node_to[k]
-        for side in range(side_count if passes else 0):
+        pair = passes and s0 >= 0 and s1 >= 0 and (irregular[edge >> 3] >> (edge & 7)) & 1 == 0
+        if pair:
+            for s in (s0, s1):
+                gx, gy, gz, more = _row(segment_gradient, s)
+                along += gx * wx + gy * wy + gz * wz
+                area += more
+        side_count = 0
+        if passes and not pair:
+            side_count = 1 if edge_faces[edge, 1] == edge_faces[edge, 0] else 2
+        for side in range(side_count):
             f = edge_faces[edge, side]
             if s0 >= 0 and segment_face[s0] == f:
                 gx, gy, gz, more = _row(segment_gradient, s0)
