@@ -133,8 +133,9 @@ def _drop_short(offsets, conn, points, strength, min_length):
         new_offsets[lines] = n
     out_points = np.empty((used, 3), points.dtype)
     out_strength = np.empty(used, strength.dtype)
-    for k in range(used):
-        out_points[k] = points[old[k]]
+    for k in range(used):  # element by element: a row assignment costs more than it copies
+        for c in range(3):
+            out_points[k, c] = points[old[k], c]
         out_strength[k] = strength[old[k]]
     return new_offsets[: lines + 1].copy(), new_conn[:n].copy(), out_points, out_strength
 

@@ -414,18 +414,15 @@ def suggestive_nodes(edges, edge_faces, irregular, faces, node_edge, node_from, 
 
 
 @kernel
-def kept(ok, start, end, face):
-    """The segments both of whose nodes are ``ok`` (node numbers unchanged: the polylines are
-    renumbered once, by :func:`.chain.drop_short`)."""
-    keep = 0
-    for i in range(len(start)):
-        keep += ok[start[i]] and ok[end[i]]
-    s = np.empty(keep, np.int32)
-    en = np.empty(keep, np.int32)
-    fid = np.empty(keep, face.dtype)
+def kept(ok, start, end, face, out_start, out_end, out_face):
+    """The segments both of whose nodes are ``ok``, in order, into the first rows of
+    ``out_start``, ``out_end`` and ``out_face`` (room for every segment); returns how many (node
+    numbers unchanged: the polylines are renumbered once, by :func:`.chain.drop_short`). One
+    pass without a branch: each segment is written at the next free row, which it keeps only
+    if it is kept (a third of them are, unpredictably; 2.6 -> 1.1 ms on the chest CT against
+    counting first and copying after)."""
     j = 0
     for i in range(len(start)):
-        if ok[start[i]] and ok[end[i]]:
-            s[j], en[j], fid[j] = start[i], end[i], face[i]
-            j += 1
-    return s, en, fid
+        out_start[j], out_end[j], out_face[j] = start[i], end[i], face[i]
+        j += ok[start[i]] & ok[end[i]]
+    return j

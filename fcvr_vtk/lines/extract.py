@@ -292,7 +292,11 @@ class LineExtractor:
             node_edge, start, end, _, _, face, _ = nodes[kind]
             points, strength, ok = values[kind]
             if ok is not None:  # suggestive: both ends must pass the thresholds
-                start, end, face = crossings.kept(ok, start, end, face)
+                m = len(start)
+                out = [scratch.buffer(f"kept {n}", m, np.int32) for n in ("start", "end")]
+                out.append(np.empty(m, face.dtype))  # the next view's seeds: not scratch
+                count = crossings.kept(ok, start, end, face, *out)
+                start, end, face = (b[:count] for b in out)
             m, n = len(start), len(points)
             lines = chain.polylines(
                 start, end, n, scratch.buffer(f"chain {kind}", 2 * n + m, np.int32),
