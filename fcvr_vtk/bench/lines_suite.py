@@ -35,6 +35,7 @@ from .lines_reference import reference_lines, smoothed
 from .lines_cleanup import SHORT_PX, VIEW_PX, cleanup
 from .lines_process import compile_seconds, first_lines, on_worker
 from .load_suite import shared_data
+from .memory_probe import random_read_ns
 from .result import Image, Plot, Series, SuiteResult, Table
 
 #: (name, file under ../shared/data, isovalue; None: the opening scene's)
@@ -133,7 +134,9 @@ def _stages(data) -> tuple[Table, Table | None]:
         stage["first_lines_s"] = time.perf_counter() - t0
         surface = ex.surface
         kinds = np.asarray(lines[0].cell_data["kind"])
+        memory_before = random_read_ns()
         both, visited = _view_ms(ex, KINDS)
+        memory_after = random_read_ns()
         first = _first_in_new_processes(path, iso) if path is not None else stage
         row = {
             "dataset": name,
@@ -153,6 +156,7 @@ def _stages(data) -> tuple[Table, Table | None]:
             "contours ms": _view_ms(ex, ("contours",))[0],
             "suggestive ms": _view_ms(ex, ("suggestive",))[0],
             "both ms": both,
+            "memory ns/read": f"{memory_before:.0f}/{memory_after:.0f}",
             "faces visited %": 100 * visited,
             "both interactive ms": _view_ms(ex, KINDS, "interactive")[0],
             "polylines c/s": f"{(kinds == CONTOUR).sum()}/{(kinds == SUGGESTIVE).sum()}",
@@ -187,7 +191,10 @@ def _stages(data) -> tuple[Table, Table | None]:
             "synthetic tori are measured in this process. σ: the derivative scale chosen from "
             "the noise level (fcvr_vtk.lines.noise). Faces visited: the faces of the "
             "tiles the face-cluster hierarchy (normal cones of blocks, then of their tiles) "
-            "cannot rule out, per kind, as a share of all faces. Peak MB: the peak resident "
+            "cannot rule out, per kind, as a share of all faces. Memory ns/read: a random read "
+            "of a table far beyond the caches, just before and just after the `both` views "
+            "(fcvr_vtk.bench.memory_probe): the memory of these machines changes speed within "
+            "seconds, and the views are bound by its latency. Peak MB: the peak resident "
             "memory of both stages and one view (VmHWM), beyond the loaded "
             "volume and the compiled kernels."
         ),
@@ -458,7 +465,8 @@ def run(quick: bool = False) -> SuiteResult:
         f"from the noise level): view-independent {full[0]['view-indep. s']:.2f} s "
         f"({full_scaling[0]['stage speed-up']:.2f}× from 1 to 2 threads), isovalue change to "
         f"first lines {full[0]['iso → first lines s']:.2f} s, per view (both kinds, full) "
-        f"{full[0]['both ms']:.0f} ms, "
+        f"{full[0]['both ms']:.0f} ms (memory {full[0]['memory ns/read']} ns per random read "
+        "before/after), "
         f"{full[0]['faces visited %']:.0f} % of the faces visited"
         if full
         else "Quick run (no full-size CT)"

@@ -1,0 +1,35 @@
+"""How fast the machine's memory answers right now, to report beside times that depend on it.
+
+On the project's shared 2-CPU VMs the memory system runs at changing speeds while arithmetic does
+not: in 30 rounds over about 10 s (session 6) a compute loop took 89–96 ms, a 200 MB stream
+15–23 ms and 5 M random reads 46–89 ms. The line extractor's kernels are bound by memory latency,
+so a per-view time means little without the state the memory was in when it was measured.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+#: float32 entries of the probe's table: 128 MB, four times the L3 cache of these machines
+TABLE = 1 << 25
+#: random reads per probe (about 40–75 ms here)
+READS = 1 << 22
+
+_probe: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+
+
+def random_read_ns() -> float:
+    """Nanoseconds per read of a float32 at a random place in a table far larger than the
+    caches (numpy's compiled gather, the same reads every call, into a buffer kept from call
+    to call: the first touch of fresh memory costs more than the reads on these VMs)."""
+    global _probe
+    if _probe is None:
+        rng = np.random.default_rng(0)
+        where = rng.integers(0, TABLE, READS).astype(np.intp)
+        _probe = np.ones(TABLE, np.float32), where, np.ones(READS, np.float32)
+    table, where, out = _probe
+    t0 = time.perf_counter()
+    np.take(table, where, out=out)
+    return 1e9 * (time.perf_counter() - t0) / READS
