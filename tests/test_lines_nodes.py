@@ -1,6 +1,6 @@
 """The crossing points of suggestive contours (crossings.suggestive_nodes) take the gradients of
 a node's two triangles straight from its two segments where its edge is a side of exactly two
-triangles (crossings.irregular_edges marks the others): the lines are bitwise those of the
+triangles (mesh.irregular_edges marks the others): the lines are bitwise those of the
 general path, which reads the edge's triangles, on closed surfaces, on surfaces cut open by NaN
 voxels and on a real CT."""
 
@@ -14,12 +14,11 @@ from test_lines_robust import assert_same
 
 from fcvr_vtk import Volume
 from fcvr_vtk.camera import Camera
-from fcvr_vtk.lines import LineExtractor, crossings
+from fcvr_vtk.lines import LineExtractor, mesh
 
 
 def _irregular(face_edges: np.ndarray, n_edges: int) -> np.ndarray:
-    out = np.zeros((n_edges + 7) // 8, np.uint8)
-    crossings.irregular_edges(face_edges, np.zeros(n_edges, np.uint8), out)
+    out = mesh.irregular_edges(face_edges, n_edges)
     return np.unpackbits(out, bitorder="little")[:n_edges].astype(bool)
 
 
@@ -64,7 +63,7 @@ def test_the_two_segment_gradients_give_the_lines_of_the_edge_triangles(name):
     # the closed torus has no irregular edge, so every node with two segments takes the
     # shortcut; the cut sphere has a boundary
     assert (marked.sum() == 0) == (name == "noisy torus")
-    general._scratch.irregular[:] = 0xFF  # every edge irregular: the general path everywhere
+    general.surface.irregular_edges[:] = 0xFF  # every edge irregular: the general path everywhere
     for camera in cameras:
         lines = fast.extract(camera)
         assert lines.n_points > 100
@@ -79,7 +78,7 @@ def test_a_real_ct_with_the_shortcut_has_the_general_paths_lines(shared_data):
     fast = LineExtractor(ct, 500.0)
     general = LineExtractor(ct, 500.0)
     general.extract(camera)
-    general._scratch.irregular[:] = 0xFF
+    general.surface.irregular_edges[:] = 0xFF
     lines = fast.extract(camera, kinds="suggestive")
     assert lines.n_points > 100
     assert_same(lines, general.extract(camera, kinds="suggestive"))

@@ -30,8 +30,7 @@ import numpy as np
 from ..jit import inline, kernel
 
 __all__ = ["CONTOUR", "SUGGESTIVE", "W2_MIN", "FACING", "NEAR", "RADIAL", "tile_segments",
-           "number", "node_segments", "contour_nodes", "irregular_edges", "suggestive_nodes",
-           "kept"]
+           "number", "node_segments", "contour_nodes", "suggestive_nodes", "kept"]
 
 CONTOUR, SUGGESTIVE = 0, 1
 #: |w|² below which the view is along the normal and the radial direction is undefined
@@ -327,21 +326,6 @@ def _unsegmented_gradient(faces, f, points, normals, shape, k1, k2, e, sp, value
 
 
 @kernel
-def irregular_edges(face_edges, counts, out):
-    """Sets bit ``e & 7`` of ``out[e >> 3]`` (uint8, (E + 7) // 8, all 0) for each mesh edge
-    ``e`` that is not a side of exactly two triangles (a side of the mesh's boundary, or of a
-    fin of three and more); ``counts`` (uint8 per edge, all 0) is scratch. Both come from numpy
-    (huge pages, :mod:`fcvr_vtk.jit`)."""
-    for f in range(face_edges.shape[0]):
-        for j in range(3):
-            e = face_edges[f, j]
-            counts[e] = min(counts[e] + 1, 3)
-    for e in range(len(counts)):
-        if counts[e] != 2:
-            out[e >> 3] |= np.uint8(1 << (e & 7))
-
-
-@kernel
 def suggestive_nodes(edges, edge_faces, irregular, faces, node_edge, node_from, node_to,
                      segment_face, segment_gradient, lo, hi, points, normals, shape, k1, k2, e,
                      sp, values, face_tile, visited, min_sin, min_strength, unit, out_points,
@@ -359,7 +343,7 @@ def suggestive_nodes(edges, edge_faces, irregular, faces, node_edge, node_from, 
     computation. Every node lies on a segment's triangle, so κ_r at the edge's ends is known.
 
     Where a segment starts and another ends at a node whose edge is a side of exactly two
-    triangles (not ``irregular``, :func:`irregular_edges`), those two segments' triangles are
+    triangles (not ``irregular``, :attr:`.surface.IsoSurface.irregular_edges`), those two segments' triangles are
     the edge's two (a triangle holds one segment), so the edge's row of ``edge_faces`` is not
     read: a scattered read per node, ~2 ms of ~28 on the chest CT, against a bit of a 0.7 MB
     map that stays in the cache. The two terms are then summed in the segments' order rather

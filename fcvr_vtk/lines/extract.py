@@ -343,7 +343,7 @@ class LineExtractor:
                 )
             else:
                 crossings.suggestive_nodes(
-                    surface.edges, surface.edge_faces, self._scratch.irregular, surface.faces,
+                    surface.edges, surface.edge_faces, surface.irregular_edges, surface.faces,
                     node_edge, node_from, node_to, face, gradient, lo, hi, surface.points,
                     surface.normals, surface.shape, surface.k1, surface.k2, *view,
                     self._scratch.kr, surface.tiles.face_tile, visited,
@@ -379,11 +379,9 @@ _NO_GRADIENT = np.zeros((0, 4), np.float32)
 class _Scratch:
     """Per-view work arrays of one extractor, allocated once: flag bytes
     (:data:`.crossings.FACING` …), n·v (float64) and κ_r (float32) per vertex, the candidate
-    faces of suggestive contours as one byte per face, the mesh's
-    :func:`.crossings.irregular_edges` as one bit per edge, and per kind one int32 per mesh
-    edge for :func:`.crossings.number` (left all −1 after each use), so that both kinds are
-    numbered side by side; and the work arrays of a view's steps (:meth:`buffer`), kept from
-    view to view.
+    faces of suggestive contours as one byte per face, and per kind one int32 per mesh edge for
+    :func:`.crossings.number` (left all −1 after each use), so that both kinds are numbered
+    side by side; and the work arrays of a view's steps (:meth:`buffer`), kept from view to view.
     On the chest CT fresh arrays each view cost ~6500 page faults, ~20 ms of system time (load
     ~2, this machine)."""
 
@@ -393,10 +391,6 @@ class _Scratch:
         self.kr = np.zeros(len(surface.points), np.float32)
         self.candidate = np.zeros(len(surface.faces), np.uint8)
         self.candidate[surface.suggestive_faces] = 1
-        self.irregular = np.zeros((len(surface.edges) + 7) // 8, np.uint8)
-        crossings.irregular_edges(
-            surface.face_edges, np.zeros(len(surface.edges), np.uint8), self.irregular
-        )
         self.n_edges = len(surface.edges)
         self._node_of: dict[str, np.ndarray] = {}
         self._buffers: dict[str, np.ndarray] = {}

@@ -21,6 +21,7 @@ __all__ = [
     "edges",
     "to_world",
     "hyperbolic_faces",
+    "irregular_edges",
     "renumber",
 ]
 
@@ -331,6 +332,29 @@ def hyperbolic_faces(faces: np.ndarray, k1: np.ndarray, k2: np.ndarray) -> np.nd
     :mod:`fcvr_vtk.jit`, "big arrays"; the pages beyond the candidates are never touched.)"""
     out = np.empty(len(faces), np.int64)
     return out[: _hyperbolic_faces(faces, k1, k2, out)]
+
+
+@kernel
+def _irregular_edges(face_edges, counts, out):
+    """Sets bit ``e & 7`` of ``out[e >> 3]`` (all 0 on entry) for each edge ``e`` that is not
+    a side of exactly two triangles; ``counts`` (uint8 per edge, all 0) is scratch."""
+    for f in range(face_edges.shape[0]):
+        for j in range(3):
+            e = face_edges[f, j]
+            counts[e] = min(counts[e] + 1, 3)
+    for e in range(len(counts)):
+        if counts[e] != 2:
+            out[e >> 3] |= np.uint8(1 << (e & 7))
+
+
+def irregular_edges(face_edges: np.ndarray, n_edges: int) -> np.ndarray:
+    """The edges that are not a side of exactly two triangles (a side of the mesh's boundary,
+    or of a fin of three and more), one bit per edge: bit ``e & 7`` of byte ``e >> 3`` (uint8,
+    (E + 7) // 8 bytes; 0.7 MB on the chest CT, small enough to stay in the cache where the
+    per-view stage reads it node by node)."""
+    out = np.zeros((n_edges + 7) // 8, np.uint8)
+    _irregular_edges(face_edges, np.zeros(n_edges, np.uint8), out)
+    return out
 
 
 @kernel

@@ -33,6 +33,7 @@ numpy calls; ``IsoSurface.phases`` records wall and CPU per phase.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import threading
 import time
 
@@ -160,6 +161,13 @@ class IsoSurface:
     @property
     def n_blocks(self) -> int:
         return len(self.block_start) - 1
+
+    @functools.cached_property
+    def irregular_edges(self) -> np.ndarray:
+        """:func:`.mesh.irregular_edges` of this mesh, made on first use (the per-view stage's
+        suggestive nodes read it; 15–20 ms on the chest CT) and shared by every extractor of
+        the surface (:meth:`.LineExtractor.clone`)."""
+        return mesh.irregular_edges(self.face_edges, len(self.edges))
 
     @classmethod
     def empty(cls, reason: str) -> IsoSurface:
