@@ -14,7 +14,7 @@ import numpy as np
 
 #: float32 entries of the probe's table: 128 MB, four times the L3 cache of these machines
 TABLE = 1 << 25
-#: random reads per probe (about 40–75 ms here)
+#: random reads per probe (70–95 ms here: 17–22 ns a read)
 READS = 1 << 22
 
 _probe: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
