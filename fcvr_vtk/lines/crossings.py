@@ -343,9 +343,9 @@ def suggestive_nodes(edges, edge_faces, irregular, faces, node_edge, node_from, 
     computation. Every node lies on a segment's triangle, so κ_r at the edge's ends is known.
 
     Where a segment starts and another ends at a node whose edge is a side of exactly two
-    triangles (not ``irregular``, :attr:`.surface.IsoSurface.irregular_edges`), those two segments' triangles are
-    the edge's two (a triangle holds one segment), so the edge's row of ``edge_faces`` is not
-    read: a scattered read per node, ~2 ms of ~28 on the chest CT, against a bit of a 0.7 MB
+    triangles (not ``irregular``, :attr:`.surface.IsoSurface.irregular_edges`), those two
+    segments' triangles are the edge's two (a triangle holds one segment), so the edge's row of
+    ``edge_faces`` is not read: a scattered read per node, ~2 ms of ~28 on the chest CT, against a bit of a 0.7 MB
     map that stays in the cache. The two terms are then summed in the segments' order rather
     than ``edge_faces``' order, with the same bits: adding the first to 0 is exact, and the one
     rounded addition, of the two terms, is commutative.
