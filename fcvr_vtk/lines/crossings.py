@@ -9,9 +9,9 @@ a sign holds one segment between two of them.
 A view evaluates n·v and κ_r once at each vertex of the face clusters (tiles) it visits —
 never for the whole surface — so it costs what the clusters it visits cost (the face-cluster
 hierarchy, :func:`.view.cluster_visibility`, decides which). :func:`tile_segments` walks the
-visited tiles once: each evaluates its vertices (each vertex once, by the tile that owns it or,
-when that one is skipped, by the tiles that use it), and only a tile whose vertices do not all
-share a sign reads its faces' signs, for both kinds at once.
+visited tiles once: it evaluates their vertices (each vertex once, with the tile that owns it
+or, when that one is skipped, with the tiles that use it), and only a tile whose vertices do not
+all share a sign reads its faces' signs, for both kinds at once.
 
 A crossing point is identified by its mesh edge, so the two triangles sharing an edge produce the
 same node and chaining is exact. Segments are oriented with φ ≥ 0 on their left (triangles are
@@ -66,9 +66,12 @@ def toward_eye(p3, v, e, sp):
 
 
 @inline
-def _radial_at(x, y, z, nx, ny, nz, nd, s6, k1, k2, v):
-    """κ_r at vertex ``v`` of normal n, d = (x, y, z) towards the eye and nd = n·d (see
-    :func:`radial`; ``s6``: the shape tensors, flattened)."""
+def _radial_at(x, y, z, nx, ny, nz, nd, dd, s6, k1, k2, v):
+    """κ_r at vertex ``v`` of normal n, d = (x, y, z) towards the eye, nd = n·d and dd = |d|²
+    (see :func:`radial`; ``s6``: the shape tensors, flattened). Both values are computed and
+    one selected, without a branch and with no load under a condition: that lets the compiler
+    vectorise a loop over a run of vertices (:func:`tile_segments`; a conditional read of
+    κ1, κ2 kept it scalar, 10.8 against 5.8 ns a vertex on the chest CT)."""
     wx, wy, wz = x - nd * nx, y - nd * ny, z - nd * nz
     ww = wx * wx + wy * wy + wz * wz
     r = 6 * v
@@ -78,9 +81,8 @@ def _radial_at(x, y, z, nx, ny, nz, nd, s6, k1, k2, v):
         + s6[r + 2] * wz * wz
         + 2 * (s6[r + 3] * wx * wy + s6[r + 4] * wx * wz + s6[r + 5] * wy * wz)
     )
-    defined = ww > W2_MIN * (x * x + y * y + z * z)
-    # one return: an early return in a numba-inlined helper costs its callers ~50 ns a call
-    return wsw / ww if defined else (np.float64(k1[v]) + np.float64(k2[v])) / 2
+    mean = (np.float64(k1[v]) + np.float64(k2[v])) / 2
+    return wsw / ww if ww > W2_MIN * dd else mean
 
 
 @inline
@@ -92,13 +94,16 @@ def radial(p3, n3, s6, k1, k2, v, e, sp):
     x, y, z = toward_eye(p3, v, e, sp)
     nx, ny, nz = n3[3 * v], n3[3 * v + 1], n3[3 * v + 2]
     nd = nx * x + ny * y + nz * z
-    return _radial_at(x, y, z, nx, ny, nz, nd, s6, k1, k2, v)
+    return _radial_at(x, y, z, nx, ny, nz, nd, x * x + y * y + z * z, s6, k1, k2, v)
 
 
 #: bits of the per-vertex flags of a view: n·v ≥ 0, n·v ≥ the near bound, κ_r ≥ 0 (and the
 #: positions of the two sign bits, for :func:`_code`)
 FACING_SHIFT, RADIAL_SHIFT = 0, 2
 FACING, NEAR, RADIAL = 1 << FACING_SHIFT, 2, 1 << RADIAL_SHIFT
+#: most tiles whose own vertices :func:`tile_segments` evaluates in one loop (the run's values are
+#: read again by its tiles right after, from the cache)
+RUN_TILES = 32
 
 
 @inline
@@ -108,9 +113,10 @@ def _evaluate(p3, n3, s6, k1, k2, v, e, sp, near_min, flags, facings, values):
     x, y, z = toward_eye(p3, v, e, sp)
     nx, ny, nz = n3[3 * v], n3[3 * v + 1], n3[3 * v + 2]
     nd = nx * x + ny * y + nz * z
-    nv = nd / math.sqrt(x * x + y * y + z * z)
+    dd = x * x + y * y + z * z
+    nv = nd / math.sqrt(dd)
     facings[v] = nv
-    kr = np.float32(_radial_at(x, y, z, nx, ny, nz, nd, s6, k1, k2, v))
+    kr = np.float32(_radial_at(x, y, z, nx, ny, nz, nd, dd, s6, k1, k2, v))
     values[v] = kr
     flags[v] = (nd >= 0) * FACING | (nv >= near_min) * NEAR | (kr >= 0) * RADIAL
 
@@ -140,14 +146,16 @@ def tile_segments(tiles, visited, contour_on, suggestive_on, own_start, foreign_
     """Oriented segments of n·v = 0 on the faces of the ``tiles`` (increasing) that are
     ``contour_on``, and of κ_r = 0 on the ``candidate`` faces of those that are
     ``suggestive_on`` and have a vertex with n·v ≥ ``near_min`` (the cheap front-facing
-    pre-test; the exact test is at the crossing points), in one pass tile by tile.
+    pre-test; the exact test is at the crossing points), in one pass over the tiles.
 
-    A tile first evaluates its vertices' values (n·v and its sign in ``flags``, and
-    ``with_radial`` all the flags and κ_r, :func:`_evaluate`), each once: its own run, then
-    those of its foreign vertices whose owner (always an earlier tile) this call does not
-    evaluate — an owner that is not ``visited`` or lies before ``tiles[0]``, in another call,
-    which may run on another thread and write the same vertex with the same value. Then only a
-    tile whose vertices do not all share the sign of n·v (of κ_r) can hold a contour
+    The tiles' vertices' values are evaluated first (n·v and its sign in ``flags``, and
+    ``with_radial`` all the flags and κ_r, :func:`_evaluate`), each once: the tiles' own
+    vertices a run of up to :data:`RUN_TILES` consecutive tiles at a time (their own ranges
+    are one range: one loop the compiler vectorises, 8 ms less than tile by tile on the chest
+    CT), then each tile's foreign vertices whose owner (always an earlier tile) this call does
+    not evaluate — an owner that is not ``visited`` or lies before ``tiles[0]``, in another
+    call, which may run on another thread and write the same vertex with the same value. Then
+    only a tile whose vertices do not all share the sign of n·v (of κ_r) can hold a contour
     (suggestive) segment, so only such a tile reads its faces' signs. Writes the start and end
     edges and the face of each segment, and of each suggestive one its triangle's A ∇κ_r and A
     (:func:`_face_gradient`); returns how many of each kind. The output over a run of tiles is
@@ -155,56 +163,71 @@ def tile_segments(tiles, visited, contour_on, suggestive_on, own_start, foreign_
     nc = ns = 0
     first = tiles[0] if len(tiles) else 0
     p3, n3, s6 = points.reshape(-1), normals.reshape(-1), shape.reshape(-1)
-    for q in range(len(tiles)):
-        t = tiles[q]
-        some, every = 0, 0xFF
+    q = 0
+    while q < len(tiles):
+        # a run of consecutive tiles: their own vertices are one range, evaluated in one loop
+        r = q + 1
+        while r < len(tiles) and tiles[r] == tiles[r - 1] + 1 and r - q < RUN_TILES:
+            r += 1
+        lo, hi = own_start[tiles[q]], own_start[tiles[r - 1] + 1]
+        # on slices, indexed from 0: with an index of unknown sign the compiler keeps the
+        # negative-index wraparound, and with it the loop scalar (measured)
+        fl, fv, kv = flags[lo:hi], facings[lo:hi], values[lo:hi]
         # the branch outside the loops: around the inlined _evaluate, inside them, it made the
         # loop ~5× slower (measured; jit.py, pitfalls)
         if with_radial:
-            for v in range(own_start[t], own_start[t + 1]):
-                _evaluate(p3, n3, s6, k1, k2, v, e, sp, near_min, flags, facings, values)
-                some, every = some | flags[v], every & flags[v]
-            for i in range(foreign_start[t], foreign_start[t + 1]):
-                v, owner = foreign[i], foreign_owner[i]
-                if owner < first or not visited[owner]:
-                    _evaluate(p3, n3, s6, k1, k2, v, e, sp, near_min, flags, facings, values)
-                some, every = some | flags[v], every & flags[v]
+            pr, nr, sr = p3[3 * lo : 3 * hi], n3[3 * lo : 3 * hi], s6[6 * lo : 6 * hi]
+            k1r, k2r = k1[lo:hi], k2[lo:hi]
+            for i in range(hi - lo):
+                _evaluate(pr, nr, sr, k1r, k2r, i, e, sp, near_min, fl, fv, kv)
         else:
+            pr, nr = p3[3 * lo : 3 * hi], n3[3 * lo : 3 * hi]
+            for i in range(hi - lo):
+                _evaluate_facing(pr, nr, i, e, sp, fl, fv)
+        for t in tiles[q:r]:
+            some, every = 0, 0xFF
             for v in range(own_start[t], own_start[t + 1]):
-                _evaluate_facing(p3, n3, v, e, sp, flags, facings)
                 some, every = some | flags[v], every & flags[v]
-            for i in range(foreign_start[t], foreign_start[t + 1]):
-                v, owner = foreign[i], foreign_owner[i]
-                if owner < first or not visited[owner]:
-                    _evaluate_facing(p3, n3, v, e, sp, flags, facings)
-                some, every = some | flags[v], every & flags[v]
-        mixed = some & ~every
-        contour = contour_on[t] and mixed & FACING != 0
-        suggestive = suggestive_on[t] and mixed & RADIAL != 0 and some & NEAR != 0
-        if not (contour or suggestive):
-            continue
-        # the writes are spelled out: an inlined helper taking arrays, inside a branch, made
-        # this loop ~10× slower (measured; jit.py, pitfalls)
-        for f in range(tile_start[t], tile_start[t + 1]):
-            fa, fb, fc = flags[faces[f, 0]], flags[faces[f, 1]], flags[faces[f, 2]]
-            code = _code(fa, fb, fc, FACING_SHIFT)
-            if contour and code != 0 and code != 7:
-                c_start[nc] = face_edges[f, _LEAVE[code]]
-                c_end[nc] = face_edges[f, _ENTER[code]]
-                c_face[nc] = f
-                nc += 1
-            code = _code(fa, fb, fc, RADIAL_SHIFT)
-            if (suggestive and code != 0 and code != 7 and (fa | fb | fc) & NEAR
-                    and candidate[f]):
-                s_start[ns] = face_edges[f, _LEAVE[code]]
-                s_end[ns] = face_edges[f, _ENTER[code]]
-                s_face[ns] = f
-                gx, gy, gz, area = _face_gradient(faces, f, points, values[faces[f, 0]],
-                                                  values[faces[f, 1]], values[faces[f, 2]])
-                # float32: as precise as the corners' points and κ_r it comes from
-                s_gradient[ns, 0], s_gradient[ns, 1] = np.float32(gx), np.float32(gy)
-                s_gradient[ns, 2], s_gradient[ns, 3] = np.float32(gz), np.float32(area)
-                ns += 1
+            if with_radial:
+                for i in range(foreign_start[t], foreign_start[t + 1]):
+                    v, owner = foreign[i], foreign_owner[i]
+                    if owner < first or not visited[owner]:
+                        _evaluate(p3, n3, s6, k1, k2, v, e, sp, near_min, flags, facings, values)
+                    some, every = some | flags[v], every & flags[v]
+            else:
+                for i in range(foreign_start[t], foreign_start[t + 1]):
+                    v, owner = foreign[i], foreign_owner[i]
+                    if owner < first or not visited[owner]:
+                        _evaluate_facing(p3, n3, v, e, sp, flags, facings)
+                    some, every = some | flags[v], every & flags[v]
+            mixed = some & ~every
+            contour = contour_on[t] and mixed & FACING != 0
+            suggestive = suggestive_on[t] and mixed & RADIAL != 0 and some & NEAR != 0
+            if not (contour or suggestive):
+                continue
+            # the writes are spelled out: an inlined helper taking arrays, inside a branch, made
+            # this loop ~10× slower (measured; jit.py, pitfalls)
+            for f in range(tile_start[t], tile_start[t + 1]):
+                fa, fb, fc = flags[faces[f, 0]], flags[faces[f, 1]], flags[faces[f, 2]]
+                code = _code(fa, fb, fc, FACING_SHIFT)
+                if contour and code != 0 and code != 7:
+                    c_start[nc] = face_edges[f, _LEAVE[code]]
+                    c_end[nc] = face_edges[f, _ENTER[code]]
+                    c_face[nc] = f
+                    nc += 1
+                code = _code(fa, fb, fc, RADIAL_SHIFT)
+                if (suggestive and code != 0 and code != 7 and (fa | fb | fc) & NEAR
+                        and candidate[f]):
+                    s_start[ns] = face_edges[f, _LEAVE[code]]
+                    s_end[ns] = face_edges[f, _ENTER[code]]
+                    s_face[ns] = f
+                    gx, gy, gz, area = _face_gradient(faces, f, points, values[faces[f, 0]],
+                                                      values[faces[f, 1]], values[faces[f, 2]])
+                    # float32: as precise as the corners' points and κ_r it comes from
+                    s_gradient[ns, 0], s_gradient[ns, 1] = np.float32(gx), np.float32(gy)
+                    s_gradient[ns, 2], s_gradient[ns, 3] = np.float32(gz), np.float32(area)
+                    ns += 1
+        q = r
     return nc, ns
 
 
