@@ -38,10 +38,12 @@ W2_MIN = 1e-10
 
 
 def _side_tables() -> tuple[np.ndarray, np.ndarray]:
-    """For the 8 sign patterns (bit j: φ ≥ 0 at vertex j): leaving side, entering side (−1 for
-    the two uncrossed patterns). Side j joins vertex j to vertex j + 1."""
-    leave = np.full(8, -1, np.int64)
-    enter = np.full(8, -1, np.int64)
+    """For the 8 sign patterns (bit j: φ ≥ 0 at vertex j): leaving side, entering side (255 for
+    the two uncrossed patterns). Side j joins vertex j to vertex j + 1. Unsigned, as every index
+    in :func:`tile_segments`' face loop: numba wraps a negative signed index around, a compare
+    and a select per index (the loop took 12 % longer with signed ones, measured)."""
+    leave = np.full(8, 255, np.uint8)
+    enter = np.full(8, 255, np.uint8)
     for code in range(1, 7):
         bit = [(code >> j) & 1 for j in range(3)]
         leave[code] = next(j for j in range(3) if bit[j] and not bit[(j + 1) % 3])
@@ -133,9 +135,15 @@ def _evaluate_facing(p3, n3, v, e, sp, flags, facings):
 @inline
 def _code(fa, fb, fc, shift):
     """Sign pattern (1 bit per vertex) of the flag bit ``1 << shift`` at a face's three
-    vertices. Shifts and masks only: comparisons to 0 and shifted booleans made the tile pass
-    ~2 ms slower on the chest CT (measured)."""
-    return ((fa >> shift) & 1) | (((fb >> shift) & 1) << 1) | (((fc >> shift) & 1) << 2)
+    vertices, unsigned (:func:`_side_tables`). Shifts and masks only: comparisons to 0 and
+    shifted booleans made the tile pass ~2 ms slower on the chest CT (measured)."""
+    return np.uint32(((fa >> shift) & 1) | (((fb >> shift) & 1) << 1) | (((fc >> shift) & 1) << 2))
+
+
+@inline
+def _crossed(code):
+    """Whether sign pattern ``code`` is neither 0 nor 7 (one test: ``code + 1`` is then 2 to 7)."""
+    return (code + 1) & 6 != 0
 
 
 @kernel
@@ -163,6 +171,9 @@ def tile_segments(tiles, visited, contour_on, suggestive_on, own_start, foreign_
     nc = ns = 0
     first = tiles[0] if len(tiles) else 0
     p3, n3, s6 = points.reshape(-1), normals.reshape(-1), shape.reshape(-1)
+    # vertex and face indices unsigned, slices indexed from 0 (:func:`_side_tables`)
+    faces_u, foreign_u = faces.view(np.uint32), foreign.view(np.uint32)
+    owner_u = foreign_owner.view(np.uint32)
     q = 0
     while q < len(tiles):
         # a run of consecutive tiles: their own vertices are one range, evaluated in one loop
@@ -186,17 +197,20 @@ def tile_segments(tiles, visited, contour_on, suggestive_on, own_start, foreign_
                 _evaluate_facing(pr, nr, i, e, sp, fl, fv)
         for t in tiles[q:r]:
             some, every = 0, 0xFF
-            for v in range(own_start[t], own_start[t + 1]):
-                some, every = some | flags[v], every & flags[v]
+            own = flags[own_start[t] : own_start[t + 1]]
+            for i in range(len(own)):
+                some, every = some | own[i], every & own[i]
+            i0, i1 = foreign_start[t], foreign_start[t + 1]
+            vs, owners = foreign_u[i0:i1], owner_u[i0:i1]
             if with_radial:
-                for i in range(foreign_start[t], foreign_start[t + 1]):
-                    v, owner = foreign[i], foreign_owner[i]
+                for i in range(i1 - i0):
+                    v, owner = vs[i], owners[i]
                     if owner < first or not visited[owner]:
                         _evaluate(p3, n3, s6, k1, k2, v, e, sp, near_min, flags, facings, values)
                     some, every = some | flags[v], every & flags[v]
             else:
-                for i in range(foreign_start[t], foreign_start[t + 1]):
-                    v, owner = foreign[i], foreign_owner[i]
+                for i in range(i1 - i0):
+                    v, owner = vs[i], owners[i]
                     if owner < first or not visited[owner]:
                         _evaluate_facing(p3, n3, v, e, sp, flags, facings)
                     some, every = some | flags[v], every & flags[v]
@@ -207,22 +221,25 @@ def tile_segments(tiles, visited, contour_on, suggestive_on, own_start, foreign_
                 continue
             # the writes are spelled out: an inlined helper taking arrays, inside a branch, made
             # this loop ~10× slower (measured; jit.py, pitfalls)
-            for f in range(tile_start[t], tile_start[t + 1]):
-                fa, fb, fc = flags[faces[f, 0]], flags[faces[f, 1]], flags[faces[f, 2]]
+            f0, f1 = tile_start[t], tile_start[t + 1]
+            corners, sides, candidates = faces_u[f0:f1], face_edges[f0:f1], candidate[f0:f1]
+            for i in range(f1 - f0):
+                fa, fb, fc = flags[corners[i, 0]], flags[corners[i, 1]], flags[corners[i, 2]]
                 code = _code(fa, fb, fc, FACING_SHIFT)
-                if contour and code != 0 and code != 7:
-                    c_start[nc] = face_edges[f, _LEAVE[code]]
-                    c_end[nc] = face_edges[f, _ENTER[code]]
-                    c_face[nc] = f
+                if contour and _crossed(code):
+                    c_start[nc] = sides[i, _LEAVE[code]]
+                    c_end[nc] = sides[i, _ENTER[code]]
+                    c_face[nc] = f0 + i
                     nc += 1
                 code = _code(fa, fb, fc, RADIAL_SHIFT)
-                if (suggestive and code != 0 and code != 7 and (fa | fb | fc) & NEAR
-                        and candidate[f]):
-                    s_start[ns] = face_edges[f, _LEAVE[code]]
-                    s_end[ns] = face_edges[f, _ENTER[code]]
-                    s_face[ns] = f
-                    gx, gy, gz, area = _face_gradient(faces, f, points, values[faces[f, 0]],
-                                                      values[faces[f, 1]], values[faces[f, 2]])
+                if suggestive and _crossed(code) and (fa | fb | fc) & NEAR and candidates[i]:
+                    s_start[ns] = sides[i, _LEAVE[code]]
+                    s_end[ns] = sides[i, _ENTER[code]]
+                    s_face[ns] = f0 + i
+                    gx, gy, gz, area = _face_gradient(
+                        corners, i, points, values[corners[i, 0]], values[corners[i, 1]],
+                        values[corners[i, 2]],
+                    )
                     # float32: as precise as the corners' points and κ_r it comes from
                     s_gradient[ns, 0], s_gradient[ns, 1] = np.float32(gx), np.float32(gy)
                     s_gradient[ns, 2], s_gradient[ns, 3] = np.float32(gz), np.float32(area)
