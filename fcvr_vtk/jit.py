@@ -17,6 +17,13 @@ Pitfalls:
   helper that takes arrays and sits inside a branch of a hot loop (or holds one) can make that
   loop 5–10× slower (measured on the line kernels): keep such branches outside the loop, or
   spell the array writes out in the loop, and time the kernel after every change.
+- numba wraps a negative index around: ``a[i]`` with a signed ``i`` the compiler cannot prove
+  ≥ 0 (an index read from an int32 array, a loop over ``range(lo, hi)``) costs a compare and a
+  select per access, and keeps a loop over consecutive elements scalar. Index with unsigned
+  integers (an int32 index array viewed as uint32, ``a.view(np.uint32)``: no wraparound) or loop
+  from 0 over slices (``x = a[lo:hi]``, ``range(hi - lo)``). Same bits; on the chest CT this took
+  the line extractor's tile pass from 55 to 39 ms (its per-vertex loops vectorised, and ~10
+  indices a face in its face loop; :func:`.lines.crossings.tile_segments`).
 - big arrays (a few MB and more) are allocated by numpy and passed into the kernels, never
   allocated inside them. numpy asks the kernel for transparent huge pages on its allocations of
   4 MB and more (``madvise(MADV_HUGEPAGE)``, before any page is touched); numba's allocator

@@ -159,7 +159,7 @@ def tile_segments(tiles, visited, contour_on, suggestive_on, own_start, foreign_
     The tiles' vertices' values are evaluated first (n·v and its sign in ``flags``, and
     ``with_radial`` all the flags and κ_r, :func:`_evaluate`), each once: the tiles' own
     vertices a run of up to :data:`RUN_TILES` consecutive tiles at a time (their own ranges
-    are one range: one loop the compiler vectorises, 8 ms less than tile by tile on the chest
+    are one range: one loop the compiler vectorises, 6 ms less than tile by tile on the chest
     CT), then each tile's foreign vertices whose owner (always an earlier tile) this call does
     not evaluate — an owner that is not ``visited`` or lies before ``tiles[0]``, in another
     call, which may run on another thread and write the same vertex with the same value. Then
@@ -182,7 +182,7 @@ def tile_segments(tiles, visited, contour_on, suggestive_on, own_start, foreign_
             r += 1
         lo, hi = own_start[tiles[q]], own_start[tiles[r - 1] + 1]
         # on slices, indexed from 0: with an index of unknown sign the compiler keeps the
-        # negative-index wraparound, and with it the loop scalar (measured)
+        # negative-index wraparound, and with it the loop scalar (jit.py, pitfalls)
         fl, fv, kv = flags[lo:hi], facings[lo:hi], values[lo:hi]
         # the branch outside the loops: around the inlined _evaluate, inside them, it made the
         # loop ~5× slower (measured; jit.py, pitfalls)
