@@ -102,44 +102,60 @@ def grid_edges(pts, out_a, out_b, out_t, dims):
         out_t[v] = pts[v, axis] - lo
 
 
+@inline
+def _axpy(w, src, dst):
+    """``dst[i] += w · src[i]`` (float32): one long contiguous loop, which LLVM vectorises."""
+    for i in range(len(dst)):
+        dst[i] += w * src[i]
+
+
 @kernel
 def _smooth_box(array, lo, reach, wx, wy, wz, out):
     """Separable Gaussian (weights per axis) of the volume ``array`` (z, y, x) into ``out``, the
     box whose voxel (0, 0, 0) is ``lo`` (i, j, k): x first, then y, then z, each a float32 sum in
-    tap order; voxels beyond the volume's faces read as its border voxels ("nearest")."""
+    tap order; voxels beyond the volume's faces read as its border voxels ("nearest").
+
+    ``out``'s rows are ``2 · reach[0]`` voxels wider than the box (only their first voxels are
+    the box's): every pass then runs over whole planes of rows as one contiguous loop per tap
+    (vectorised; the padding's values are computed and never read), where per-row loops of a
+    few dozen voxels ran scalar. Each voxel is still the same sum in the same order."""
     nz, ny, nx = array.shape
-    oz, oy, ox = out.shape
+    oz, oy, width = out.shape
     rx, ry, rz = reach[0], reach[1], reach[2]
     tz, ty_ = oz + 2 * rz, oy + 2 * ry
-    row = np.empty(ox + 2 * rx, np.float32)
-    tx = np.empty((tz, ty_, ox), np.float32)
+    plane_in, plane_out = ty_ * width, oy * width
+    # the voxels in float32, rows of ``width``, and 2 rx more at the end for the last row's taps
+    src = np.zeros(tz * plane_in + 2 * rx, np.float32)
+    x0 = lo[0] - rx
+    inside = x0 >= 0 and x0 + width <= nx
     for z in range(tz):
         zz = min(max(lo[2] - rz + z, 0), nz - 1)
         for y in range(ty_):
             yy = min(max(lo[1] - ry + y, 0), ny - 1)
-            for x in range(ox + 2 * rx):
-                row[x] = np.float32(array[zz, yy, min(max(lo[0] - rx + x, 0), nx - 1)])
-            for x in range(ox):
-                tx[z, y, x] = 0.0
-            for o in range(len(wx)):
-                wo = wx[o]
-                for x in range(ox):
-                    tx[z, y, x] += wo * row[x + o]
-    ty = np.zeros((tz, oy, ox), np.float32)
+            row = src[(z * ty_ + y) * width : (z * ty_ + y + 1) * width]
+            if inside:  # no clamping: a plain conversion loop
+                seg = array[zz, yy, x0 : x0 + width]
+                for x in range(width):
+                    row[x] = np.float32(seg[x])
+            else:
+                for x in range(width):
+                    row[x] = np.float32(array[zz, yy, min(max(x0 + x, 0), nx - 1)])
+    tx = np.zeros(tz * plane_in, np.float32)
+    for z in range(tz):
+        for o in range(len(wx)):
+            dst = tx[z * plane_in : (z + 1) * plane_in]
+            _axpy(wx[o], src[z * plane_in + o : (z + 1) * plane_in + o], dst)
+    ty = np.zeros(tz * plane_out, np.float32)
     for z in range(tz):
         for o in range(len(wy)):
-            wo = wy[o]
-            for y in range(oy):
-                for x in range(ox):
-                    ty[z, y, x] += wo * tx[z, y + o, x]
+            base = (z * ty_ + o) * width
+            _axpy(wy[o], tx[base : base + plane_out], ty[z * plane_out : (z + 1) * plane_out])
+    flat = out.reshape(oz * plane_out)
+    flat[:] = 0.0
     for z in range(oz):
-        for y in range(oy):
-            for x in range(ox):
-                out[z, y, x] = 0.0
-            for o in range(len(wz)):
-                wo = wz[o]
-                for x in range(ox):
-                    out[z, y, x] += wo * ty[z + o, y, x]
+        for o in range(len(wz)):
+            dst = flat[z * plane_out : (z + 1) * plane_out]
+            _axpy(wz[o], ty[(z + o) * plane_out : (z + o + 1) * plane_out], dst)
 
 
 @inline
@@ -298,7 +314,8 @@ def _columns_geometry(
         for k in range(3):
             lo[k] = max(lo[k] - STENCIL, 0)
             hi[k] = min(hi[k] + STENCIL, dims[k] - 1)
-        box = np.empty((hi[2] - lo[2] + 1, hi[1] - lo[1] + 1, hi[0] - lo[0] + 1), np.float32)
+        width = hi[0] - lo[0] + 1 + 2 * reach[0]  # (rows padded: see _smooth_box)
+        box = np.empty((hi[2] - lo[2] + 1, hi[1] - lo[1] + 1, width), np.float32)
         _smooth_box(array, lo, reach, wx, wy, wz, box)
         _slab_geometry(
             box, lo, dims, ids, a, b, t, slot, m, min_gradient, normals, shape, k1, k2, gmag, ok
