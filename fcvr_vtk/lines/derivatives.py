@@ -201,14 +201,45 @@ def _derivatives(s, lo, dims, c, g, h):
 
 
 @kernel
-def _slab_geometry(
-    s, lo, dims, ids, a, b, t, slot, m, min_gradient, normals, shape, k1, k2, gmag, ok
-):
+def _voxels_of(ids, a, b, slot, lo, hi, ends, voxels):
+    """Number the distinct voxels at the ends of the grid edges of the vertices ``ids`` that
+    have a row (``slot`` ≥ 0), in order of first use, within the box ``lo``…``hi``: the voxel
+    of number w is ``voxels[w]`` (i, j, k), and vertex ``ids[q]``'s voxels a and b are
+    numbers ``ends[q]``. Returns how many there are. (Neighbouring vertices share voxels:
+    on the chest CT 2.2 M distinct voxels serve 3.9 M ends.)"""
+    bx, by = hi[0] - lo[0] + 1, hi[1] - lo[1] + 1
+    number = np.full((hi[2] - lo[2] + 1) * by * bx, -1, np.int32)
+    count = 0
+    for q in range(len(ids)):
+        u = ids[q]
+        if slot[u] < 0:
+            continue
+        for e in range(2):
+            c = a[u] if e == 0 else b[u]
+            at = ((c[2] - lo[2]) * by + c[1] - lo[1]) * bx + c[0] - lo[0]
+            if number[at] < 0:
+                number[at] = count
+                for k in range(3):
+                    voxels[count, k] = c[k]
+                count += 1
+            ends[q, e] = number[at]
+    return count
+
+
+@kernel
+def _voxel_derivatives(s, lo, dims, voxels, count, out):
+    """:func:`_derivatives` of the smoothed box ``s`` at the voxels ``voxels[:count]``: the
+    gradient in ``out[w, :3]``, the Hessian in ``out[w, 3:]``."""
+    for w in range(count):
+        _derivatives(s, lo, dims, voxels[w], out[w, :3], out[w, 3:])
+
+
+@kernel
+def _slab_geometry(ids, ends, d, t, slot, m, min_gradient, normals, shape, k1, k2, gmag, ok):
     """Normal, geometry tensor, κ1 ≥ κ2, |∇f| and validity at the vertices ``ids`` of one slab
-    from its smoothed box ``s``, into the rows ``slot[u]`` of the outputs for vertex u (none
-    where it is −1); ``m`` maps index-space derivatives to world (mm)."""
-    ga, ha = np.empty(3), np.empty(6)
-    gb, hb = np.empty(3), np.empty(6)
+    from the derivatives ``d`` (:func:`_voxel_derivatives`) at their grid edges' voxels
+    (numbers ``ends``, :func:`_voxels_of`), into the rows ``slot[u]`` of the outputs for vertex
+    u (none where it is −1); ``m`` maps index-space derivatives to world (mm)."""
     gi, hi = np.empty(3), np.empty(6)
     hm = np.empty((3, 3))
     hw = np.empty((3, 3))
@@ -224,13 +255,12 @@ def _slab_geometry(
         v = slot[u]
         if v < 0:
             continue
-        _derivatives(s, lo, dims, a[u], ga, ha)
-        _derivatives(s, lo, dims, b[u], gb, hb)
+        da, db = d[ends[q, 0]], d[ends[q, 1]]
         tv = t[u]
         for c in range(3):
-            gi[c] = ga[c] + tv * (gb[c] - ga[c])
+            gi[c] = da[c] + tv * (db[c] - da[c])
         for c in range(6):
-            hi[c] = ha[c] + tv * (hb[c] - ha[c])
+            hi[c] = da[3 + c] + tv * (db[3 + c] - da[3 + c])
         for r in range(3):
             g[r] = m[r, 0] * gi[0] + m[r, 1] * gi[1] + m[r, 2] * gi[2]
         hm[0, 0], hm[1, 1], hm[2, 2] = hi[0], hi[1], hi[2]
@@ -317,9 +347,12 @@ def _columns_geometry(
         width = hi[0] - lo[0] + 1 + 2 * reach[0]  # (rows padded: see _smooth_box)
         box = np.empty((hi[2] - lo[2] + 1, hi[1] - lo[1] + 1, width), np.float32)
         _smooth_box(array, lo, reach, wx, wy, wz, box)
-        _slab_geometry(
-            box, lo, dims, ids, a, b, t, slot, m, min_gradient, normals, shape, k1, k2, gmag, ok
-        )
+        ends = np.empty((len(ids), 2), np.int32)
+        voxels = np.empty((2 * len(ids), 3), np.int32)
+        count = _voxels_of(ids, a, b, slot, lo, hi, ends, voxels)
+        deriv = np.empty((count, 9))
+        _voxel_derivatives(box, lo, dims, voxels, count, deriv)
+        _slab_geometry(ids, ends, deriv, t, slot, m, min_gradient, normals, shape, k1, k2, gmag, ok)
 
 
 @kernel
