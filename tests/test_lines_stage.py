@@ -100,6 +100,30 @@ def test_counting_order_is_the_stable_sort_for_any_threads():
         assert np.array_equal(start, np.searchsorted(key[want], np.arange(5_101))), threads
 
 
+def test_cones_and_spheres_match_a_numpy_reference():
+    """Each block's and each tile's normal cone (axis the mean vertex normal of its faces'
+    corners, cos α the least n·axis) and bounding sphere (centre the mean corner, radius the
+    farthest corner + 1e-4), both levels from one walk, against numpy per range."""
+    s = LineExtractor(torus_distance(48, 14.0, 6.0), 0.0, threads=2).surface
+    levels = (
+        (s.block_start, s.cone_axis, s.cone_cos, s.sphere_center, s.sphere_radius),
+        (s.tiles.start, s.tile_cone_axis, s.tile_cone_cos, s.tile_sphere_center,
+         s.tile_sphere_radius),
+    )
+    for start, axis, cos, center, radius in levels:
+        assert len(start) > 8 and len(axis) == len(start) - 1
+        for r in range(len(start) - 1):
+            corners = s.faces[start[r] : start[r + 1]].ravel()
+            n, p = s.normals[corners].astype(float), s.points[corners].astype(float)
+            mean = n.sum(0) / np.linalg.norm(n.sum(0))
+            assert np.allclose(axis[r], mean, rtol=0, atol=1e-9)
+            assert np.isclose(cos[r], (n @ mean).min(), rtol=0, atol=1e-9)
+            assert np.allclose(center[r], p.mean(0), rtol=0, atol=1e-9)
+            far = np.linalg.norm(p - p.mean(0), axis=1).max()
+            assert np.isclose(radius[r], far + 1e-4, rtol=0, atol=1e-9)
+    assert (s.tile_cone_cos > s.tile_cone_cos.min()).any()  # not all degenerate
+
+
 def _arrays(s: surface.IsoSurface) -> list[np.ndarray]:
     return [x for _, x in _named_arrays(s)]
 

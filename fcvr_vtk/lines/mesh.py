@@ -10,14 +10,15 @@ import math
 
 import numpy as np
 
-from ..jit import kernel
-from .parallel import map_ordered, packets
+from ..jit import inline, kernel
+from .parallel import PER_THREAD, map_ordered, packets
 
 __all__ = [
     "face_keys",
     "take_rows",
     "counting_order",
     "bounds",
+    "cluster_bounds",
     "edges",
     "to_world",
     "hyperbolic_faces",
@@ -95,47 +96,97 @@ def counting_order(key: np.ndarray, n_keys: int, threads: int) -> tuple[np.ndarr
     return order, start
 
 
-@kernel
-def bounds(points, normals, faces, start):
-    """Per range r of faces (``faces[start[r]:start[r + 1]]``): a cone bounding the vertex
-    normals (unit axis, cos α; cos α = −1 when the normals sum to almost nothing) and a sphere
-    bounding the vertices (centre, radius)."""
-    count = len(start) - 1
-    axis = np.zeros((count, 3))
-    cos = np.empty(count)
-    center = np.zeros((count, 3))
-    radius = np.empty(count)
-    for r in range(count):
-        s, e = start[r], start[r + 1]
-        for f in range(s, e):
-            for j in range(3):
-                v = faces[f, j]
-                for c in range(3):
-                    axis[r, c] += normals[v, c]
-                    center[r, c] += points[v, c]
-        length = math.sqrt(axis[r, 0] ** 2 + axis[r, 1] ** 2 + axis[r, 2] ** 2)
-        corners = 3 * (e - s)
+@inline
+def _finish_sums(axis, center, corners):
+    """The summed normals ``axis`` of ``corners`` face corners normalised (x where they sum to
+    almost nothing) and their summed positions ``center`` averaged, in place; returns whether
+    the cone is a proper one."""
+    length = math.sqrt(axis[0] ** 2 + axis[1] ** 2 + axis[2] ** 2)
+    for c in range(3):
+        center[c] /= max(corners, 1)
+    round_cone = length > 1e-6 * corners
+    if round_cone:
         for c in range(3):
-            center[r, c] /= max(corners, 1)
-        round_cone = length > 1e-6 * corners
-        if round_cone:
-            for c in range(3):
-                axis[r, c] /= length
-        else:
-            axis[r, 0], axis[r, 1], axis[r, 2] = 1.0, 0.0, 0.0
+            axis[c] /= length
+    else:
+        axis[0], axis[1], axis[2] = 1.0, 0.0, 0.0
+    return round_cone
+
+
+@kernel
+def bounds(
+    points, normals, faces, start, tile_start, tile_first, first, last,
+    axis, cos, center, radius, tile_axis, tile_cos, tile_center, tile_radius,
+):
+    """The blocks ``first``…``last − 1`` (faces ``start[b]:start[b + 1]``) and their tiles
+    (tiles ``tile_first[b]:tile_first[b + 1]``, faces ``tile_start[t]:tile_start[t + 1]``,
+    which split their block's faces): of each, a cone bounding the vertex normals (unit axis,
+    cos α; cos α = −1 when the normals sum to almost nothing) and a sphere bounding the
+    vertices (centre, radius), into rows of the outputs. Both levels in one walk over a
+    block's faces, each level's sums in face order, in scalars (which LLVM keeps in registers,
+    where sums in the output arrays went through memory at every corner)."""
+    for b in range(first, last):
+        a0 = a1 = a2 = c0 = c1 = c2 = 0.0
+        for t in range(tile_first[b], tile_first[b + 1]):
+            t0 = t1 = t2 = d0 = d1 = d2 = 0.0
+            for f in range(tile_start[t], tile_start[t + 1]):
+                for j in range(3):
+                    v = faces[f, j]
+                    n0, n1, n2 = normals[v, 0], normals[v, 1], normals[v, 2]
+                    p0, p1, p2 = points[v, 0], points[v, 1], points[v, 2]
+                    t0, t1, t2, d0, d1, d2 = t0 + n0, t1 + n1, t2 + n2, d0 + p0, d1 + p1, d2 + p2
+                    a0, a1, a2, c0, c1, c2 = a0 + n0, a1 + n1, a2 + n2, c0 + p0, c1 + p1, c2 + p2
+            tile_axis[t, 0], tile_axis[t, 1], tile_axis[t, 2] = t0, t1, t2
+            tile_center[t, 0], tile_center[t, 1], tile_center[t, 2] = d0, d1, d2
+        axis[b, 0], axis[b, 1], axis[b, 2] = a0, a1, a2
+        center[b, 0], center[b, 1], center[b, 2] = c0, c1, c2
+        round_block = _finish_sums(axis[b], center[b], 3 * (start[b + 1] - start[b]))
+        a0, a1, a2 = axis[b, 0], axis[b, 1], axis[b, 2]
+        c0, c1, c2 = center[b, 0], center[b, 1], center[b, 2]
         low, far = 1.0, 0.0
-        for f in range(s, e):
-            for j in range(3):
-                v = faces[f, j]
-                d = normals[v, 0] * axis[r, 0] + normals[v, 1] * axis[r, 1] + normals[v, 2] * axis[r, 2]
-                low = min(low, d)
-                dist = 0.0
-                for c in range(3):
-                    dist += (points[v, c] - center[r, c]) ** 2
-                far = max(far, dist)
-        cos[r] = max(low, -1.0) if round_cone else -1.0
-        radius[r] = math.sqrt(far) + 1e-4
-    return axis, cos, center, radius
+        for t in range(tile_first[b], tile_first[b + 1]):
+            lo, hi = tile_start[t], tile_start[t + 1]
+            round_tile = _finish_sums(tile_axis[t], tile_center[t], 3 * (hi - lo))
+            tile_low, tile_far = 1.0, 0.0
+            t0, t1, t2 = tile_axis[t, 0], tile_axis[t, 1], tile_axis[t, 2]
+            d0, d1, d2 = tile_center[t, 0], tile_center[t, 1], tile_center[t, 2]
+            for f in range(lo, hi):
+                for j in range(3):
+                    v = faces[f, j]
+                    n0, n1, n2 = normals[v, 0], normals[v, 1], normals[v, 2]
+                    p0, p1, p2 = points[v, 0], points[v, 1], points[v, 2]
+                    low = min(low, n0 * a0 + n1 * a1 + n2 * a2)
+                    tile_low = min(tile_low, n0 * t0 + n1 * t1 + n2 * t2)
+                    dist = (p0 - c0) ** 2 + (p1 - c1) ** 2 + (p2 - c2) ** 2
+                    tile_dist = (p0 - d0) ** 2 + (p1 - d1) ** 2 + (p2 - d2) ** 2
+                    far = max(far, dist)
+                    tile_far = max(tile_far, tile_dist)
+            tile_cos[t] = max(tile_low, -1.0) if round_tile else -1.0
+            tile_radius[t] = math.sqrt(tile_far) + 1e-4
+        cos[b] = max(low, -1.0) if round_block else -1.0
+        radius[b] = math.sqrt(far) + 1e-4
+
+
+def cluster_bounds(points, normals, faces, start, tile_start, tile_first, threads: int):
+    """The normal cones and bounding spheres of the blocks and of the tiles (:func:`bounds`):
+    ``((axis, cos, center, radius), (tile_axis, …))``, not filled yet, and the packets of
+    blocks (callables, about equal numbers of faces each) that fill them, for the caller's
+    thread pool (beside its other passes)."""
+    blocks, tiles = len(start) - 1, len(tile_start) - 1
+    level = [
+        (np.empty((n, 3)), np.empty(n), np.empty((n, 3)), np.empty(n)) for n in (blocks, tiles)
+    ]
+    parts = PER_THREAD * threads
+    cuts = np.searchsorted(start, [round(p * start[-1] / parts) for p in range(parts + 1)])
+    cuts[0], cuts[-1] = 0, blocks
+
+    def packet(first: int, last: int):
+        return lambda: bounds(
+            points, normals, faces, start, tile_start, tile_first, first, last, *level[0],
+            *level[1],
+        )
+
+    return level, [packet(int(p), int(q)) for p, q in zip(cuts[:-1], cuts[1:]) if q > p]
 
 
 @kernel

@@ -464,17 +464,22 @@ def build_surface(
 
     edges, face_edges, edge_faces = mesh.edges(faces, len(points), threads)
     clock.lap("edges")
-    # the independent passes side by side (each is one sequential kernel or numpy call)
-    block_bounds, tile_bounds, owners, gmed, sfaces = _run(
+    # the independent passes side by side (packets of the cones and spheres, and sequential
+    # kernels or numpy calls)
+    tile_block_start = np.searchsorted(tiles.block, np.arange(len(start))).astype(np.int64)
+    (block_bounds, tile_bounds), bound_packets = mesh.cluster_bounds(
+        points, normals, faces, start, tiles.start, tile_block_start, threads
+    )
+    owners, gmed, sfaces, *_ = _run(
         threads,
         (
-            lambda: mesh.bounds(points, normals, faces, start),
-            lambda: mesh.bounds(points, normals, faces, tiles.start),
             lambda: vertex_owners(faces, tiles.start, len(points)),
             median,
             lambda: mesh.hyperbolic_faces(faces, k1, k2),
+            *bound_packets,
         ),
     )
+    del bound_packets
     clock.lap("bounds, owners")
     cone_axis, cone_cos, center, radius = block_bounds
     return IsoSurface(
@@ -498,7 +503,7 @@ def build_surface(
         tile_cone_cos=tile_bounds[1],
         tile_sphere_center=tile_bounds[2],
         tile_sphere_radius=tile_bounds[3],
-        tile_block_start=np.searchsorted(tiles.block, np.arange(len(start))).astype(np.int64),
+        tile_block_start=tile_block_start,
         tile_own_start=owners[0],
         tile_foreign_start=owners[1],
         tile_foreign=owners[2],
