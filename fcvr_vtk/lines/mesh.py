@@ -242,60 +242,62 @@ def _bucket_layout(counts: np.ndarray, threads: int) -> np.ndarray:
 
 
 @kernel
-def _fill_sides(faces, lo, hi, start, at, other, side):
-    """Put the sides of faces ``lo``…``hi − 1`` into their lower vertex's bucket: the other
-    vertex and the side's number 3f + j, at ``start[v] + at[v]`` (``at``: this packet's
-    offsets, advanced)."""
+def _fill_sides(faces, lo, hi, start, at, sides):
+    """Put the sides of faces ``lo``…``hi − 1`` into their lower vertex's bucket, at
+    ``start[v] + at[v]`` (``at``: this packet's offsets, advanced): the other vertex in the
+    high 32 bits, the side's number 3f + j in the low ones, so that one integer orders them
+    (one stream of 8 bytes instead of two of 4 where the sides are written, sorted and read)."""
     for f in range(lo, hi):
         for j in range(3):
             a, b = faces[f, j], faces[f, (j + 1) % 3]
             v = min(a, b)
-            pos = start[v] + at[v]
-            other[pos] = max(a, b)
-            side[pos] = 3 * f + j
+            sides[start[v] + at[v]] = (np.int64(max(a, b)) << 32) | (3 * f + j)
             at[v] += 1
 
 
 @kernel
-def _sort_buckets(start, first, last, other, side):
+def _sort_buckets(start, first, last, sides):
     """Sort the buckets of vertices ``first``…``last − 1`` by (other vertex, side): an
     insertion sort, buckets are tiny. Returns the range's unique edges."""
     unique = 0
     for v in range(first, last):
         lo, hi = start[v], start[v + 1]
         for i in range(lo + 1, hi):
-            o, s = other[i], side[i]
+            x = sides[i]
             k = i - 1
-            while k >= lo and (other[k] > o or (other[k] == o and side[k] > s)):
-                other[k + 1], side[k + 1] = other[k], side[k]
+            while k >= lo and sides[k] > x:
+                sides[k + 1] = sides[k]
                 k -= 1
-            other[k + 1], side[k + 1] = o, s
+            sides[k + 1] = x
         for i in range(lo, hi):
-            if i == lo or other[i] != other[i - 1]:
+            if i == lo or sides[i] >> 32 != sides[i - 1] >> 32:
                 unique += 1
     return unique
 
 
 @kernel
-def _emit_edges(start, first, last, other, side, e, out, pair, face_edges):
+def _emit_edges(start, first, last, sides, e, out, pair, face_edges):
     """Number the edges of the sorted buckets of vertices ``first``…``last − 1`` from ``e``:
     the edge (v, other), its first two triangles (the first again for a lone side) and each
     side's edge."""
+    low = np.int64(0xFFFFFFFF)
     for v in range(first, last):
         hi = start[v + 1]
         i = start[v]
         while i < hi:
-            b = other[i]
+            b = sides[i] >> 32
+            side = sides[i] & low
             out[e, 0], out[e, 1] = v, b
-            pair[e, 0] = pair[e, 1] = side[i] // 3
-            face_edges[side[i] // 3, side[i] % 3] = e
+            pair[e, 0] = pair[e, 1] = side // 3
+            face_edges[side // 3, side % 3] = e
             i += 1
             second = True
-            while i < hi and other[i] == b:
+            while i < hi and sides[i] >> 32 == b:
+                side = sides[i] & low
                 if second:
-                    pair[e, 1] = side[i] // 3
+                    pair[e, 1] = side // 3
                     second = False
-                face_edges[side[i] // 3, side[i] % 3] = e
+                face_edges[side // 3, side % 3] = e
                 i += 1
             e += 1
 
@@ -319,21 +321,20 @@ def edges(faces: np.ndarray, n_vertices: int, threads: int):
     counts = np.zeros((len(face_parts), n_vertices), np.int32)
     run(lambda p: _count_sides(faces, *face_parts[p], counts[p]), range(len(face_parts)))
     start = _bucket_layout(counts, threads)
-    other = np.empty(3 * n_faces, np.int32)
-    side = np.empty(3 * n_faces, np.int32)
+    sides = np.empty(3 * n_faces, np.int64)
     run(
-        lambda p: _fill_sides(faces, *face_parts[p], start, counts[p], other, side),
+        lambda p: _fill_sides(faces, *face_parts[p], start, counts[p], sides),
         range(len(face_parts)),
     )
     del counts
-    unique = run(lambda r: _sort_buckets(start, *r, other, side), vertex_parts)
+    unique = run(lambda r: _sort_buckets(start, *r, sides), vertex_parts)
     first_edge = np.cumsum([0, *unique])
     out = np.empty((first_edge[-1], 2), np.int32)
     pair = np.empty((first_edge[-1], 2), np.int32)
     face_edges = np.empty((n_faces, 3), np.int32)
     run(
         lambda r: _emit_edges(
-            start, *vertex_parts[r], other, side, int(first_edge[r]), out, pair, face_edges
+            start, *vertex_parts[r], sides, int(first_edge[r]), out, pair, face_edges
         ),
         range(len(vertex_parts)),
     )
