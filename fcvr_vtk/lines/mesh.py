@@ -28,12 +28,15 @@ __all__ = [
 
 
 @kernel
-def face_keys(pts, faces, ok, dims, block, tile, out):
-    """Sort key of each face into ``out``: its block of ``block``³ cells, then its tile of
-    ``tile``³ cells within the block, for the grid cell holding its centroid (index coordinates,
-    float32); the number of keys K for a face with a vertex not ``ok`` (sorted last, then
-    dropped). Return K and the blocks per axis."""
-    per = block // tile
+def face_keys(pts, faces, ok, dims, block_shift, tile_shift, out):
+    """Sort key of each face into ``out``: its block of 2^``block_shift`` ³ cells, then its
+    tile of 2^``tile_shift`` ³ cells within the block, for the grid cell holding its centroid
+    (index coordinates, float32); the number of keys K for a face with a vertex not ``ok``
+    (sorted last, then dropped). Return K and the blocks per axis. (Edges in powers of two:
+    shifts and masks, where divisions by edges passed as arguments cost nine integer divisions
+    a face, most of this pass.)"""
+    block, tile_bits = 1 << block_shift, block_shift - tile_shift
+    per = 1 << tile_bits
     nb = np.empty(3, np.int64)
     for c in range(3):
         nb[c] = (dims[c] - 2) // block + 1
@@ -47,9 +50,9 @@ def face_keys(pts, faces, ok, dims, block, tile, out):
         for c in range(2, -1, -1):
             mean = (pts[faces[f, 0], c] + pts[faces[f, 1], c] + pts[faces[f, 2], c]) / three
             cell = min(max(int(math.floor(mean)), 0), dims[c] - 2)
-            key_block = key_block * nb[c] + cell // block
-            key_tile = key_tile * per + (cell % block) // tile
-        out[f] = key_block * per**3 + key_tile
+            key_block = key_block * nb[c] + (cell >> block_shift)
+            key_tile = (key_tile << tile_bits) + ((cell & (block - 1)) >> tile_shift)
+        out[f] = (key_block << (3 * tile_bits)) + key_tile
     return n_keys, nb
 
 

@@ -49,7 +49,7 @@ from .tiles import TILE, Tiles, vertex_owners
 
 __all__ = ["IsoSurface", "build_surface", "BLOCK"]
 
-#: edge length, in cells, of a work-packet block
+#: edge length, in cells, of a work-packet block (a power of two: :func:`.mesh.face_keys`)
 BLOCK = 16
 #: held while VTK's default cell storage is switched to 32 bits (:func:`_mesh`)
 _CELL_STORAGE = threading.Lock()
@@ -326,7 +326,8 @@ def _face_order(
         threads,
         (
             lambda lo=lo, hi=hi: mesh.face_keys(
-                pts, faces[lo:hi], ok, dims, BLOCK, TILE, key[lo:hi]
+                pts, faces[lo:hi], ok, dims, BLOCK.bit_length() - 1, TILE.bit_length() - 1,
+                key[lo:hi],
             )
             for lo, hi in packets(len(faces), threads)
         ),

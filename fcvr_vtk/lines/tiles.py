@@ -23,7 +23,7 @@ from ..jit import kernel
 
 __all__ = ["Tiles", "TILE", "RING_DEG", "rings_for", "vertex_owners"]
 
-#: edge length, in cells, of a tile (divides the block edge)
+#: edge length, in cells, of a tile (a power of two that divides the block edge)
 TILE = 4
 #: camera turn (degrees) covered by each ring of tiles searched around the previous lines, per
 #: kind: suggestive contours move faster than contours (κ_r's zeros slide along the flat
