@@ -103,10 +103,26 @@ def grid_edges(pts, out_a, out_b, out_t, dims):
 
 
 @inline
-def _axpy(w, src, dst):
-    """``dst[i] += w · src[i]`` (float32): one long contiguous loop, which LLVM vectorises."""
-    for i in range(len(dst)):
-        dst[i] += w * src[i]
+def _taps(w, src, start, step, dst):
+    """``dst[i] += w[o] · src[start + o · step + i]`` for the taps o in order (float32), four
+    taps to a pass over ``dst``: one long contiguous loop, which LLVM vectorises, and each
+    element loaded and stored once per four taps. Every element gets the same additions in
+    the same order as with one pass per tap."""
+    n, o = len(dst), 0
+    while o + 4 <= len(w):
+        w0, w1, w2, w3 = w[o], w[o + 1], w[o + 2], w[o + 3]
+        at = start + o * step
+        s0, s1 = src[at : at + n], src[at + step : at + step + n]
+        s2, s3 = src[at + 2 * step : at + 2 * step + n], src[at + 3 * step : at + 3 * step + n]
+        for i in range(n):
+            dst[i] = dst[i] + w0 * s0[i] + w1 * s1[i] + w2 * s2[i] + w3 * s3[i]
+        o += 4
+    while o < len(w):
+        wo, at = w[o], start + o * step
+        s0 = src[at : at + n]
+        for i in range(n):
+            dst[i] += wo * s0[i]
+        o += 1
 
 
 @kernel
@@ -116,9 +132,10 @@ def _smooth_box(array, lo, reach, wx, wy, wz, out):
     tap order; voxels beyond the volume's faces read as its border voxels ("nearest").
 
     ``out``'s rows are ``2 · reach[0]`` voxels wider than the box (only their first voxels are
-    the box's): every pass then runs over whole planes of rows as one contiguous loop per tap
-    (vectorised; the padding's values are computed and never read), where per-row loops of a
-    few dozen voxels ran scalar. Each voxel is still the same sum in the same order."""
+    the box's): every pass then runs over whole planes of rows (the x and z passes over the
+    whole box) as contiguous loops (vectorised; the padding's values are computed and never
+    read), where per-row loops of a few dozen voxels ran scalar. Each voxel is still the same
+    sum in the same order."""
     nz, ny, nx = array.shape
     oz, oy, width = out.shape
     rx, ry, rz = reach[0], reach[1], reach[2]
@@ -141,21 +158,13 @@ def _smooth_box(array, lo, reach, wx, wy, wz, out):
                 for x in range(width):
                     row[x] = np.float32(array[zz, yy, min(max(x0 + x, 0), nx - 1)])
     tx = np.zeros(tz * plane_in, np.float32)
-    for z in range(tz):
-        for o in range(len(wx)):
-            dst = tx[z * plane_in : (z + 1) * plane_in]
-            _axpy(wx[o], src[z * plane_in + o : (z + 1) * plane_in + o], dst)
+    _taps(wx, src, 0, 1, tx)
     ty = np.zeros(tz * plane_out, np.float32)
     for z in range(tz):
-        for o in range(len(wy)):
-            base = (z * ty_ + o) * width
-            _axpy(wy[o], tx[base : base + plane_out], ty[z * plane_out : (z + 1) * plane_out])
+        _taps(wy, tx, z * plane_in, width, ty[z * plane_out : (z + 1) * plane_out])
     flat = out.reshape(oz * plane_out)
     flat[:] = 0.0
-    for z in range(oz):
-        for o in range(len(wz)):
-            dst = flat[z * plane_out : (z + 1) * plane_out]
-            _axpy(wz[o], ty[(z + o) * plane_out : (z + o + 1) * plane_out], dst)
+    _taps(wz, ty, 0, plane_out, flat)
 
 
 @inline
