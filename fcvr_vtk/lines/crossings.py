@@ -288,18 +288,37 @@ def _fraction(pa, pb):
     return pa / (pa - pb)
 
 
+#: nodes per chunk of the node kernels (:func:`contour_nodes`, :func:`suggestive_nodes`)
+NODE_CHUNK = 1024
+
+
+@inline
+def _edge_ends(edges, node_edge, lo, n, ends):
+    """The two vertices of the edges of nodes [lo, lo + n) into ``ends[0, :n]`` and ``ends[1,
+    :n]``. A loop of its own: its loads do not depend on one another, so many are in flight at
+    once, and the loops after it read the vertices' data without first waiting for the edge
+    (chest CT: suggestive nodes 19.4 → 16.5 ms, contour nodes 7.0 → 6.2)."""
+    for i in range(n):
+        edge = node_edge[lo + i]
+        ends[0, i], ends[1, i] = edges[edge, 0], edges[edge, 1]
+
+
 @kernel
 def contour_nodes(edges, node_edge, lo, hi, points, facings, gradient, gradient_median,
                   out_points, out_strength):
     """Crossing points of n·v = 0 on nodes [lo, hi), from n·v at the edges' ends
     (``facings``, :func:`tile_segments`), and their strength, |∇f| relative to its median on
-    the surface."""
-    for k in range(lo, hi):
-        a, b = edges[node_edge[k], 0], edges[node_edge[k], 1]
-        t = _fraction(facings[a], facings[b])
-        for c in range(3):
-            out_points[k, c] = points[a, c] + t * (points[b, c] - points[a, c])
-        out_strength[k] = (gradient[a] + t * (gradient[b] - gradient[a])) / gradient_median
+    the surface; in chunks of :data:`NODE_CHUNK` nodes (:func:`_edge_ends`)."""
+    ends = np.empty((2, NODE_CHUNK), np.int32)
+    for c0 in range(lo, hi, NODE_CHUNK):
+        n = min(hi - c0, NODE_CHUNK)
+        _edge_ends(edges, node_edge, c0, n, ends)
+        for i in range(n):
+            k, a, b = c0 + i, ends[0, i], ends[1, i]
+            t = _fraction(facings[a], facings[b])
+            for c in range(3):
+                out_points[k, c] = points[a, c] + t * (points[b, c] - points[a, c])
+            out_strength[k] = (gradient[a] + t * (gradient[b] - gradient[a])) / gradient_median
 
 
 @inline
@@ -389,52 +408,74 @@ def suggestive_nodes(edges, edge_faces, irregular, faces, node_edge, node_from, 
     map that stays in the cache. The two terms are then summed in the segments' order rather
     than ``edge_faces``' order, with the same bits: adding the first to 0 is exact, and the one
     rounded addition, of the two terms, is commutative.
+
+    In chunks of :data:`NODE_CHUNK` nodes, in three loops: the crossing points and normals
+    (gathers, :func:`_edge_ends`), the angle test and ŵ (arithmetic only, which the compiler
+    vectorises: its square roots and divisions were most of the kernel's time when they sat in
+    one loop with the gathers and the branches), then the gradients. Chest CT: 28.5 → 16.8 ms
+    (best of 11, interleaved), the same bits.
     """
-    for k in range(lo, hi):
-        edge = node_edge[k]
-        a, b = edges[edge, 0], edges[edge, 1]
-        t = _fraction(np.float64(values[a]), np.float64(values[b]))
-        px, py, pz = _lerp(points, a, b, t)
-        out_points[k, 0], out_points[k, 1], out_points[k, 2] = px, py, pz
-        nx, ny, nz = _lerp(normals, a, b, t)
-        length = max(math.sqrt(nx * nx + ny * ny + nz * nz), 1e-12)
-        nx, ny, nz = nx / length, ny / length, nz / length
-        vx, vy, vz = e[0] - sp * px, e[1] - sp * py, e[2] - sp * pz
-        d = math.sqrt(vx * vx + vy * vy + vz * vz)
-        vx, vy, vz = vx / d, vy / d, vz / d
-        nv = nx * vx + ny * vy + nz * vz
-        wx, wy, wz = vx - nv * nx, vy - nv * ny, vz - nv * nz
-        ww = wx * wx + wy * wy + wz * wz
-        passes = ww > W2_MIN and nv >= min_sin
-        w = math.sqrt(ww) if passes else 1.0
-        wx, wy, wz = wx / w, wy / w, wz / w
-        along = area = 0.0
-        s0, s1 = node_from[k], node_to[k]
-        pair = passes and s0 >= 0 and s1 >= 0 and (irregular[edge >> 3] >> (edge & 7)) & 1 == 0
-        if pair:
-            for s in (s0, s1):
-                gx, gy, gz, more = _row(segment_gradient, s)
+    ends = np.empty((2, NODE_CHUNK), np.int32)
+    # one 1-D array per coordinate (rows of one 2-D array kept the loop below scalar)
+    cx, cy, cz = np.empty(NODE_CHUNK), np.empty(NODE_CHUNK), np.empty(NODE_CHUNK)
+    mx, my, mz = np.empty(NODE_CHUNK), np.empty(NODE_CHUNK), np.empty(NODE_CHUNK)
+    rx, ry, rz = np.empty(NODE_CHUNK), np.empty(NODE_CHUNK), np.empty(NODE_CHUNK)
+    passes = np.empty(NODE_CHUNK, np.bool_)
+    ex, ey, ez = e[0], e[1], e[2]  # scalars: the compiler cannot tell e from the chunk's arrays
+    for c0 in range(lo, hi, NODE_CHUNK):
+        n = min(hi - c0, NODE_CHUNK)
+        _edge_ends(edges, node_edge, c0, n, ends)
+        for i in range(n):  # crossing point c and interpolated normal m
+            k, a, b = c0 + i, ends[0, i], ends[1, i]
+            t = _fraction(np.float64(values[a]), np.float64(values[b]))
+            px, py, pz = _lerp(points, a, b, t)
+            out_points[k, 0], out_points[k, 1], out_points[k, 2] = px, py, pz
+            cx[i], cy[i], cz[i] = px, py, pz
+            mx[i], my[i], mz[i] = _lerp(normals, a, b, t)
+        for i in range(n):  # the angle test and ŵ: no gather, no branch (vectorised)
+            length = max(math.sqrt(mx[i] * mx[i] + my[i] * my[i] + mz[i] * mz[i]), 1e-12)
+            nx, ny, nz = mx[i] / length, my[i] / length, mz[i] / length
+            vx, vy, vz = ex - sp * cx[i], ey - sp * cy[i], ez - sp * cz[i]
+            d = math.sqrt(vx * vx + vy * vy + vz * vz)
+            vx, vy, vz = vx / d, vy / d, vz / d
+            nv = nx * vx + ny * vy + nz * vz
+            wx, wy, wz = vx - nv * nx, vy - nv * ny, vz - nv * nz
+            ww = wx * wx + wy * wy + wz * wz
+            ok = (ww > W2_MIN) & (nv >= min_sin)
+            w = math.sqrt(ww) if ok else 1.0
+            rx[i], ry[i], rz[i] = wx / w, wy / w, wz / w
+            passes[i] = ok
+        for i in range(n):  # D_ŵ κ_r where the angle test passes
+            k, wx, wy, wz = c0 + i, rx[i], ry[i], rz[i]
+            edge = node_edge[k]
+            along = area = 0.0
+            s0, s1 = node_from[k], node_to[k]
+            pair = (passes[i] and s0 >= 0 and s1 >= 0
+                    and (irregular[edge >> 3] >> (edge & 7)) & 1 == 0)
+            if pair:
+                for s in (s0, s1):
+                    gx, gy, gz, more = _row(segment_gradient, s)
+                    along += gx * wx + gy * wy + gz * wz
+                    area += more
+            side_count = 0
+            if passes[i] and not pair:
+                side_count = 1 if edge_faces[edge, 1] == edge_faces[edge, 0] else 2
+            for side in range(side_count):
+                f = edge_faces[edge, side]
+                if s0 >= 0 and segment_face[s0] == f:
+                    gx, gy, gz, more = _row(segment_gradient, s0)
+                elif s1 >= 0 and segment_face[s1] == f:
+                    gx, gy, gz, more = _row(segment_gradient, s1)
+                else:
+                    gx, gy, gz, more = _unsegmented_gradient(
+                        faces, f, points, normals, shape, k1, k2, e, sp, values,
+                        visited[face_tile[f]],
+                    )
                 along += gx * wx + gy * wy + gz * wz
                 area += more
-        side_count = 0
-        if passes and not pair:
-            side_count = 1 if edge_faces[edge, 1] == edge_faces[edge, 0] else 2
-        for side in range(side_count):
-            f = edge_faces[edge, side]
-            if s0 >= 0 and segment_face[s0] == f:
-                gx, gy, gz, more = _row(segment_gradient, s0)
-            elif s1 >= 0 and segment_face[s1] == f:
-                gx, gy, gz, more = _row(segment_gradient, s1)
-            else:
-                gx, gy, gz, more = _unsegmented_gradient(
-                    faces, f, points, normals, shape, k1, k2, e, sp, values,
-                    visited[face_tile[f]],
-                )
-            along += gx * wx + gy * wy + gz * wz
-            area += more
-        strength = (along / area if area > 0 else 0.0) * unit
-        out_strength[k] = strength
-        out_ok[k] = passes and strength > 0 and strength >= min_strength
+            strength = (along / area if area > 0 else 0.0) * unit
+            out_strength[k] = strength
+            out_ok[k] = passes[i] and strength > 0 and strength >= min_strength
 
 
 @kernel
