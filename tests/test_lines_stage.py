@@ -191,6 +191,62 @@ def test_aside_runs_beside_the_pool_and_returns_its_result():
     assert calls == [] and later() == 1
 
 
+def test_graph_runs_each_task_after_those_it_waits_for_highest_rank_first():
+    """A diamond of tasks on 1 to 4 threads: none starts before those it waits for end; a free
+    thread takes the ready task of highest rank; one thread runs them in the order added; a
+    task's exception is raised by run and what waits for it never runs."""
+    import threading
+    import time
+
+    from fcvr_vtk.lines.parallel import Graph
+
+    for threads in (1, 2, 3, 4):
+        log, lock = [], threading.Lock()
+
+        def task(name, pause=0.0):
+            def run():
+                with lock:
+                    log.append(("start", name))
+                time.sleep(pause)
+                with lock:
+                    log.append(("end", name))
+
+            return run
+
+        graph = Graph()
+        top = graph.add(task("top", 0.01))
+        left = graph.add(task("left", 0.02), [top], rank=1)
+        right = graph.add(task("right"), [top])
+        graph.add(task("bottom"), [left, right])
+        graph.run(threads)
+        position = {event: i for i, event in enumerate(log)}
+        assert len(position) == 8, threads
+        for before, after in [("top", "left"), ("top", "right"), ("left", "bottom"),
+                              ("right", "bottom")]:
+            assert position[("end", before)] < position[("start", after)], (threads, log)
+        if threads == 1:
+            assert [n for kind, n in log if kind == "start"] == ["top", "left", "right", "bottom"]
+
+    order = []
+    graph = Graph()
+    graph.add(lambda: time.sleep(0.3), rank=9)  # holds one of the two threads
+    graph.add(lambda: order.append("low"), rank=0)
+    graph.add(lambda: order.append("high"), rank=1)
+    graph.run(2)
+    assert order == ["high", "low"]
+
+    ran = []
+    graph = Graph()
+    failing = graph.add(lambda: 1 / 0)
+    graph.add(lambda: ran.append("after"), [failing])
+    for threads in (1, 2):
+        with pytest.raises(ZeroDivisionError):
+            graph.run(threads)
+    assert ran == []
+    with pytest.raises(ValueError):
+        graph.add(lambda: None, [5])
+
+
 def _huge_page_advised() -> list[tuple[int, int]]:
     """The address ranges of this process marked for transparent huge pages (``hg``)."""
     ranges, span = [], None

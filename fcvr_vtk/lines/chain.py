@@ -21,15 +21,17 @@ __all__ = ["polylines", "drop_short"]
 
 
 @kernel
-def _chain(start, end, n_nodes, work, marks):
+def _chain(start, end, n_nodes, work, marks, links):
     m = len(start)
     from_node = work[:n_nodes]
     to_node = work[n_nodes : 2 * n_nodes]
     succ = work[2 * n_nodes : 2 * n_nodes + m]
-    has_pred, head, seen = marks[:m], marks[m : 2 * m], marks[2 * m : 3 * m]
+    has_pred, seen = marks[:m], marks[m : 2 * m]
+    # each polyline's nodes, in the order found (paths, then cycles), its first segment and
+    # where it starts in that order
+    found, firsts, bounds = links[: 2 * m], links[2 * m : 3 * m], links[3 * m : 4 * m + 1]
     from_node[:] = -1
     to_node[:] = -1
-    succ[:] = -1
     has_pred[:] = False
     seen[:] = False
     for i in range(m - 1, -1, -1):  # the lowest segment at each node wins
@@ -37,45 +39,44 @@ def _chain(start, end, n_nodes, work, marks):
         to_node[end[i]] = i
     for i in range(m):
         j = from_node[end[i]]
-        if j >= 0 and to_node[start[j]] == i:
-            succ[i] = j
+        link = j >= 0 and to_node[start[j]] == i
+        succ[i] = j if link else -1
+        if link:
             has_pred[j] = True
-    for i in range(m):  # path heads; cycle heads are added below
-        head[i] = not has_pred[i]
-    for i in range(m):
-        if head[i]:
-            j = i
-            while j >= 0:
-                seen[j] = True
-                j = succ[j]
-    for i in range(m):  # what is left lies on cycles; open each at its lowest segment
-        if not seen[i]:
-            head[i] = True
-            j = i
-            while not seen[j]:
-                seen[j] = True
-                j = succ[j]
-    chains = 0
-    for i in range(m):
-        chains += head[i]
-    offsets = np.empty(chains + 1, np.int64)
-    conn = np.empty(m + chains, np.int64)
-    c = n = 0
-    for i in range(m):
-        if not head[i]:
-            continue
-        offsets[c] = n
-        c += 1
-        conn[n] = start[i]
-        n += 1
-        j = i
-        while True:
-            conn[n] = end[j]
+    c = n = paths = 0
+    # paths from their heads; then what is left lies on cycles: each opened at its lowest segment
+    for cycles in range(2):
+        for i in range(m):
+            if seen[i] if cycles else has_pred[i]:
+                continue
+            firsts[c], bounds[c] = i, n
+            c += 1
+            found[n] = start[i]
             n += 1
-            j = succ[j]
-            if j < 0 or j == i:
-                break
-    offsets[chains] = n
+            j = i
+            while j >= 0 and not seen[j]:
+                seen[j] = True
+                found[n] = end[j]
+                n += 1
+                j = succ[j]
+        paths = paths if cycles else c
+    bounds[c] = n
+    # the two runs, each ordered by first segment, merged: every segment is visited once, not
+    # once to find the cycles and again to write the polylines in order (4.1 -> 3.1 ms for the
+    # chest CT's contours)
+    offsets = np.empty(c + 1, np.int64)
+    conn = np.empty(n, np.int64)
+    p, q, o = 0, paths, 0
+    for k in range(c):
+        path = p < paths and (q == c or firsts[p] < firsts[q])
+        take = p if path else q
+        offsets[k] = o
+        for x in range(bounds[take], bounds[take + 1]):
+            conn[o] = found[x]
+            o += 1
+        p += path
+        q += not path
+    offsets[c] = o
     return offsets, conn
 
 
@@ -85,19 +86,21 @@ def polylines(
     n_nodes: int,
     work: np.ndarray | None = None,
     marks: np.ndarray | None = None,
+    links: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Chain segments ``start[i] → end[i]`` (node numbers) into polylines: VTK
     ``(offsets, connectivity)``. Polyline c is ``connectivity[offsets[c]:offsets[c + 1]]``; a
     closed loop repeats its first node at its end. ``work`` (int32, 2 · n_nodes + m for m
-    segments) and ``marks`` (bool, 3 m) are scratch, allocated when not given: a caller that
-    chains every view passes the same ones (fresh pages cost more than the chaining's reads
-    of them)."""
+    segments), ``marks`` (bool, 2 m) and ``links`` (int64, 4 m + 1) are scratch, allocated
+    when not given: a caller that chains every view passes the same ones (fresh pages cost
+    more than the chaining's reads of them)."""
     m = len(start)
     if m == 0:
         return np.zeros(1, np.int64), np.zeros(0, np.int64)
-    if work is None or marks is None:
-        work, marks = np.empty(2 * n_nodes + m, np.int32), np.empty(3 * m, np.bool_)
-    return _chain(start, end, n_nodes, work, marks)
+    if work is None or marks is None or links is None:
+        work, marks = np.empty(2 * n_nodes + m, np.int32), np.empty(2 * m, np.bool_)
+        links = np.empty(4 * m + 1, np.int64)
+    return _chain(start, end, n_nodes, work, marks, links)
 
 
 @kernel

@@ -47,7 +47,7 @@ from ..scene import Clip, Region
 from ..volume import Volume
 from ..volume_input import VolumeLike, as_volume
 from . import chain, crossings, tiles
-from .parallel import map_ordered, packets, resolve_threads
+from .parallel import Graph, packets, resolve_threads
 from .surface import IsoSurface, build_surface
 from .view import Eye, cluster_visibility, eye_of
 
@@ -210,10 +210,13 @@ class LineExtractor:
         min_length: float = 0.0,
     ) -> dict[str, tuple]:
         """(points, strength, (offsets, connectivity)) of each kind's lines on the ``selected``
-        tiles, in compiled packets: segments on runs of tiles, then values at runs of their
-        crossing points, then each kind's chaining beside the other's; the faces carrying lines
-        seed interactive mode. The arrays may be the scratch's work arrays, valid until the next
-        view (:func:`_polydata` copies them)."""
+        tiles, in compiled packets: segments on runs of tiles, then per kind the crossed edges
+        numbered, values at runs of their crossing points and the chaining; the faces carrying
+        lines seed interactive mode. The packets are the tasks of one :class:`.parallel.Graph`,
+        so that a thread done early starts the next step of either kind instead of waiting at a
+        barrier for the other (a contour's chaining needs only its node numbers, so it runs
+        beside the suggestive contours' node values or their chaining). The arrays may be the
+        scratch's work arrays, valid until the next view (:func:`_polydata` copies them)."""
         view = _view(eye)
         if self._scratch is None:
             self._scratch = _Scratch(surface)
@@ -244,11 +247,13 @@ class LineExtractor:
         ] + [scratch.buffer("gradient", total_s, np.float32, 4)]
         at = np.cumsum([(0, 0)] + room, axis=0)
 
+        counts = [(0, 0)] * len(parts)
+
         def segments(index):
             part, (c0, s0), (nc, ns) = parts[index], at[index], room[index]
             c = [b[c0 : c0 + nc] for b in buffers[0]]
             s = [b[s0 : s0 + ns] for b in buffers[1]]
-            return crossings.tile_segments(
+            counts[index] = crossings.tile_segments(
                 part, visited, contour_on, suggestive_on, surface.tile_own_start,
                 surface.tile_foreign_start, surface.tile_foreign, surface.tile_foreign_owner,
                 surface.tiles.start, scratch.candidate, surface.faces, surface.face_edges,
@@ -256,7 +261,7 @@ class LineExtractor:
                 near_min, with_radial, scratch.flags, scratch.facing, scratch.kr, *c, *s,
             )
 
-        counts = map_ordered(segments, range(len(parts)), threads)
+        nodes, values, chains = {}, {}, {}
 
         def numbered(kind):
             # the parts' runs moved up behind one another, in place: (start, end, face, gradient)
@@ -280,16 +285,19 @@ class LineExtractor:
                 crossings.node_segments(first, last, *ends)
             else:
                 ends = (_NONE, _NONE)
-            return node_edge, first, last, *ends, face, gradient
+            nodes[kind] = node_edge, first, last, *ends, face, gradient
+            values[kind] = (
+                scratch.buffer(f"points {kind}", count, np.float32, 3),
+                scratch.buffer(f"strength {kind}", count, np.float32),
+                scratch.buffer("ok", count, np.bool_) if kind == "suggestive" else None,
+            )
 
-        kinds = list(selected)
-        nodes = dict(zip(kinds, map_ordered(numbered, kinds, min(threads, len(kinds)))))
-        values = self._node_values(
-            surface, eye, nodes, threads, min_angle_deg, min_strength, visited
+        node_values = self._node_values(
+            surface, eye, selected, nodes, values, min_angle_deg, min_strength, visited
         )
 
         def polylines(kind):
-            node_edge, start, end, _, _, face, _ = nodes[kind]
+            _, start, end, _, _, face, _ = nodes[kind]
             points, strength, ok = values[kind]
             if ok is not None:  # suggestive: both ends must pass the thresholds
                 m = len(start)
@@ -300,42 +308,60 @@ class LineExtractor:
             m, n = len(start), len(points)
             lines = chain.polylines(
                 start, end, n, scratch.buffer(f"chain {kind}", 2 * n + m, np.int32),
-                scratch.buffer(f"marks {kind}", 3 * m, np.bool_),
+                scratch.buffer(f"marks {kind}", 2 * m, np.bool_),
+                scratch.buffer(f"links {kind}", 4 * m + 1, np.int64),
             )
             if ok is not None:
                 offsets, conn, points, strength = chain.drop_short(
                     *lines, points, strength, min_length
                 )
                 lines = (offsets, conn)
-            return (points, strength, lines), face
+            chains[kind] = (points, strength, lines), face
+
+        # ranks: the suggestive contours' chain of steps is the longest, so its steps go first
+        graph = Graph()
+        segmented = [graph.add(lambda i=i: segments(i), rank=6) for i in range(len(parts))]
+        kinds = list(selected)
+        for kind, kind_room in zip(KINDS, (total_c, total_s)):
+            if kind not in kinds:
+                continue
+            suggestive = kind == "suggestive"
+            done = graph.add(lambda k=kind: numbered(k), segmented, rank=5 if suggestive else 4)
+            # the node count is known only when numbered: each packet takes its share of it
+            shares = len(packets(2 * kind_room, threads, VIEW_PACKET, per_thread=2))
+            valued = [
+                graph.add(lambda k=kind, j=j, n=shares: node_values(k, j, n), [done],
+                          rank=3 if suggestive else 0)
+                for j in range(shares)
+            ]
+            # a contour's chaining needs only its node numbers; suggestive ones are kept by
+            # their nodes' tests
+            graph.add(lambda k=kind: polylines(k), [done, *valued] if suggestive else [done],
+                      rank=2 if suggestive else 1)
+        graph.run(threads)
 
         out = {}
         self._previous.update((k, np.zeros(0, np.int64)) for k in selected)
-        for kind, (lines, face) in zip(kinds, map_ordered(polylines, kinds, threads)):
-            out[kind] = lines
-            self._previous[kind] = face
+        for kind in kinds:
+            out[kind], self._previous[kind] = chains[kind]
         self._previous_eye = eye
         return out
 
-    def _node_values(self, surface, eye, numbered, threads, min_angle_deg, min_strength, visited):
-        """Points, strengths and (suggestive) threshold tests of every kind's crossing points,
-        in packets of nodes (κ_r is known at the vertices of the ``visited`` tiles), in the
-        scratch's work arrays."""
+    def _node_values(
+        self, surface, eye, kinds, nodes, values, min_angle_deg, min_strength, visited
+    ):
+        """A function computing share ``j`` of ``shares`` of the crossing points of a kind:
+        their points, strengths and (suggestive) threshold tests, into ``values[kind]`` (κ_r is
+        known at the vertices of the ``visited`` tiles)."""
         view = _view(eye)
-        out = {}
-        tasks = []
-        for kind, (node_edge, *_) in numbered.items():
-            n, buffer = len(node_edge), self._scratch.buffer
-            points = buffer(f"points {kind}", n, np.float32, 3)
-            strength = buffer(f"strength {kind}", n, np.float32)
-            ok = buffer("ok", n, np.bool_) if kind == "suggestive" else None
-            out[kind] = (points, strength, ok)
-            tasks += [(kind, a, b) for a, b in packets(n, threads, VIEW_PACKET, per_thread=1)]
+        min_sin = math.sin(math.radians(min_angle_deg))
+        # made here (first use), not by two packets at once
+        irregular = surface.irregular_edges if "suggestive" in kinds else None
 
-        def run(task):
-            kind, lo, hi = task
-            node_edge, _, _, node_from, node_to, face, gradient = numbered[kind]
-            points, strength, ok = out[kind]
+        def run(kind, j, shares):
+            node_edge, _, _, node_from, node_to, face, gradient = nodes[kind]
+            points, strength, ok = values[kind]
+            lo, hi = (round(i * len(node_edge) / shares) for i in (j, j + 1))
             if kind == "contours":
                 crossings.contour_nodes(
                     surface.edges, node_edge, lo, hi, surface.points, self._scratch.facing,
@@ -343,16 +369,14 @@ class LineExtractor:
                 )
             else:
                 crossings.suggestive_nodes(
-                    surface.edges, surface.edge_faces, surface.irregular_edges, surface.faces,
+                    surface.edges, surface.edge_faces, irregular, surface.faces,
                     node_edge, node_from, node_to, face, gradient, lo, hi, surface.points,
                     surface.normals, surface.shape, surface.k1, surface.k2, *view,
-                    self._scratch.kr, surface.tiles.face_tile, visited,
-                    math.sin(math.radians(min_angle_deg)), min_strength, surface.feature_size**2,
-                    points, strength, ok,
+                    self._scratch.kr, surface.tiles.face_tile, visited, min_sin, min_strength,
+                    surface.feature_size**2, points, strength, ok,
                 )
 
-        map_ordered(run, tasks, threads)
-        return out
+        return run
 
     def _select(self, surface: IsoSurface, eye: Eye, kinds, mode: str) -> dict[str, np.ndarray]:
         """The tiles (bool per tile) each kind searches: those the face-cluster hierarchy cannot

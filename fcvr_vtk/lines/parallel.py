@@ -10,14 +10,15 @@ returned in packet order, so the output does not depend on the number of threads
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Sequence
+import threading
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from typing import TypeVar
 
 T = TypeVar("T")
 R = TypeVar("R")
 
-__all__ = ["resolve_threads", "packets", "map_ordered", "aside"]
+__all__ = ["resolve_threads", "packets", "map_ordered", "aside", "Graph"]
 
 _POOLS: dict[int, ThreadPoolExecutor] = {}
 #: packets per thread of the view-independent stage (the per-view stage uses one: its packets
@@ -61,6 +62,87 @@ def aside(fn: Callable[[], R], threads: int) -> Callable[[], R]:
     if threads <= 1:
         return fn
     return _pool(threads).submit(fn).result
+
+
+class Graph:
+    """Tasks that wait for one another, run by the calling thread and ``threads − 1`` of the
+    pool's: each thread takes, whenever it is free, the ready task of highest rank (all those it
+    waits for done). Barriers between steps (:func:`map_ordered` after :func:`map_ordered`)
+    leave a thread idle whenever the steps' packets differ in cost; here a thread that is done
+    early starts a later step's task whose inputs are ready. Each task writes its own outputs,
+    so the results do not depend on the schedule; with one thread the tasks run in the order
+    they were added (which must list every task after those it waits for)."""
+
+    def __init__(self) -> None:
+        self._tasks: list[tuple[Callable[[], object], tuple[int, ...], float]] = []
+
+    def add(self, fn: Callable[[], object], after: Iterable[int] = (), rank: float = 0) -> int:
+        """Add ``fn``, to run after the tasks ``after`` (ids returned by earlier calls); among
+        ready tasks the highest ``rank`` runs first. Returns the task's id."""
+        after = tuple(after)
+        if any(not 0 <= a < len(self._tasks) for a in after):
+            raise ValueError("a task can only wait for tasks added before it")
+        self._tasks.append((fn, after, rank))
+        return len(self._tasks) - 1
+
+    def run(self, threads: int) -> None:
+        """Run every task; the first exception a task raises is raised here (the tasks not yet
+        started are then not run)."""
+        if threads <= 1 or len(self._tasks) <= 1:
+            for fn, _, _ in self._tasks:
+                fn()
+            return
+        state = _GraphRun(self._tasks)
+        helpers = [_pool(threads).submit(state.work) for _ in range(threads - 1)]
+        state.work()
+        for helper in helpers:
+            helper.result()
+        if state.error is not None:
+            raise state.error
+
+
+class _GraphRun:
+    """One run of a :class:`Graph`: what is done, what is left, under one condition."""
+
+    def __init__(self, tasks) -> None:
+        self.tasks = tasks
+        self.waiting = [len(after) for _, after, _ in tasks]
+        self.then: list[list[int]] = [[] for _ in tasks]
+        for i, (_, after, _) in enumerate(tasks):
+            for a in after:
+                self.then[a].append(i)
+        self.ready = [i for i, n in enumerate(self.waiting) if n == 0]
+        self.left = len(tasks)
+        self.error: BaseException | None = None
+        self.changed = threading.Condition()
+
+    def work(self) -> None:
+        """Take ready tasks until none is left (or one failed)."""
+        with self.changed:
+            while True:
+                while not self.ready and self.left and self.error is None:
+                    self.changed.wait()
+                if not self.ready or self.error is not None:
+                    return
+                task = max(self.ready, key=lambda i: (self.tasks[i][2], -i))
+                self.ready.remove(task)
+                self.changed.release()
+                try:
+                    self.tasks[task][0]()
+                except BaseException as error:  # noqa: BLE001 (raised again by Graph.run)
+                    failed = error
+                else:
+                    failed = None
+                finally:
+                    self.changed.acquire()
+                self.left -= 1
+                if failed is not None and self.error is None:
+                    self.error = failed
+                for then in self.then[task]:
+                    self.waiting[then] -= 1
+                    if self.waiting[then] == 0:
+                        self.ready.append(then)
+                self.changed.notify_all()
 
 
 def _pool(threads: int) -> ThreadPoolExecutor:

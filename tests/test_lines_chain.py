@@ -1,0 +1,93 @@
+"""Chaining oriented segments into polylines (chain.polylines) against a plain-Python reference
+of the rule its docstring states: mutual links between the lowest segment starting and the
+lowest ending at each node, paths from their heads, cycles opened at their lowest segment,
+polylines ordered by their first segment."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from fcvr_vtk.lines import chain
+
+
+def _reference(start, end) -> list[list[int]]:
+    m = len(start)
+    from_node: dict[int, int] = {}
+    to_node: dict[int, int] = {}
+    for i in range(m):
+        from_node.setdefault(int(start[i]), i)
+        to_node.setdefault(int(end[i]), i)
+    succ = [-1] * m
+    for i in range(m):
+        j = from_node.get(int(end[i]), -1)
+        if j >= 0 and to_node[int(start[j])] == i:
+            succ[i] = j
+    has_pred = {j for j in succ if j >= 0}
+    seen: set[int] = set()
+    found = {}
+    for i in range(m):
+        if i in has_pred:
+            continue
+        nodes, j = [int(start[i])], i
+        while j >= 0:
+            seen.add(j)
+            nodes.append(int(end[j]))
+            j = succ[j]
+        found[i] = nodes
+    for i in range(m):
+        if i in seen:
+            continue
+        nodes, j = [int(start[i])], i
+        while True:
+            seen.add(j)
+            nodes.append(int(end[j]))
+            j = succ[j]
+            if j == i:
+                break
+        found[i] = nodes
+    return [found[i] for i in sorted(found)]
+
+
+def _segments(rng, n_paths, n_cycles, junctions):
+    """Segments of random paths and cycles over distinct nodes, shuffled, plus ``junctions``
+    extra segments from and to nodes already used (non-manifold nodes)."""
+    pieces, node = [], 0
+    for length in rng.integers(1, 30, n_paths):
+        nodes = np.arange(node, node + length + 1)
+        node += length + 1
+        pieces.append(np.stack([nodes[:-1], nodes[1:]], axis=1))
+    for length in rng.integers(1, 30, n_cycles):
+        nodes = np.arange(node, node + length)
+        node += length
+        pieces.append(np.stack([nodes, np.roll(nodes, -1)], axis=1))
+    segments = np.concatenate(pieces)
+    segments = segments[rng.permutation(len(segments))]
+    extra = rng.integers(0, node, (junctions, 2))
+    segments = np.concatenate([segments, extra])
+    segments = segments[rng.permutation(len(segments))]
+    # nodes renumbered in a random order, so that node order says nothing about the chains
+    relabel = rng.permutation(node)
+    return relabel[segments[:, 0]].astype(np.int32), relabel[segments[:, 1]].astype(np.int32), node
+
+
+@pytest.mark.parametrize("paths, cycles, junctions", [(40, 0, 0), (0, 30, 0), (50, 40, 0),
+                                                       (60, 50, 25), (1, 1, 0)])
+def test_polylines_are_the_reference_chains_in_order(paths, cycles, junctions):
+    rng = np.random.default_rng(paths * 1000 + cycles * 10 + junctions)
+    start, end, n_nodes = _segments(rng, paths, cycles, junctions)
+    offsets, conn = chain.polylines(start, end, n_nodes)
+    got = [conn[offsets[c] : offsets[c + 1]].tolist() for c in range(len(offsets) - 1)]
+    assert got == _reference(start, end)
+    assert offsets[0] == 0 and offsets[-1] == len(conn)
+    # with scratch reused from a bigger call, the same
+    work = np.full(2 * n_nodes + 5 * len(start), 7, np.int32)
+    marks = np.ones(4 * len(start), np.bool_)
+    links = np.full(8 * len(start) + 3, 9, np.int64)
+    again = chain.polylines(start, end, n_nodes, work, marks, links)
+    assert np.array_equal(again[0], offsets) and np.array_equal(again[1], conn)
+
+
+def test_no_segments_no_polylines():
+    offsets, conn = chain.polylines(np.zeros(0, np.int32), np.zeros(0, np.int32), 0)
+    assert offsets.tolist() == [0] and len(conn) == 0
