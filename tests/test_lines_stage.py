@@ -218,7 +218,10 @@ def test_graph_runs_each_task_after_those_it_waits_for_highest_rank_first():
         left = graph.add(task("left", 0.02), [top], rank=1)
         right = graph.add(task("right"), [top])
         graph.add(task("bottom"), [left, right])
-        graph.run(threads)
+        runner = threading.Thread(target=graph.run, args=(threads,), daemon=True)
+        runner.start()
+        runner.join(10)  # a broken graph may wait forever: fail instead
+        assert not runner.is_alive(), threads
         position = {event: i for i, event in enumerate(log)}
         assert len(position) == 8, threads
         for before, after in [("top", "left"), ("top", "right"), ("left", "bottom"),

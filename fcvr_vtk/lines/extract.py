@@ -228,15 +228,12 @@ class LineExtractor:
         suggestive_on = selected.get("suggestive", off)
         visited = contour_on | suggestive_on
         union = np.flatnonzero(visited)
-        face_count = np.diff(surface.tiles.start) * contour_on
-        candidate_count = np.diff(surface.suggestive_tile_start) * suggestive_on
+        face_count = scratch.tile_faces * contour_on
+        candidate_count = scratch.tile_candidates * suggestive_on
         self.timings["faces_visited"] = (
             int(face_count.sum()) + int(candidate_count.sum())
         ) / max(1, len(surface.faces) * len(selected))
-        weight = (
-            np.diff(surface.tile_own_start) + np.diff(surface.tile_foreign_start) + face_count
-            + candidate_count
-        )
+        weight = scratch.tile_vertices + face_count + candidate_count
         parts = _split_ids(union, weight, threads)
         with_radial = "suggestive" in selected
         # each part's segments in its own slice of buffers with room for all of its faces
@@ -415,6 +412,11 @@ class _Scratch:
         self.kr = np.zeros(len(surface.points), np.float32)
         self.candidate = np.zeros(len(surface.faces), np.uint8)
         self.candidate[surface.suggestive_faces] = 1
+        # per tile: faces, suggestive candidates, vertices evaluated (the weights of a view's
+        # split; 0.6 of a view's 1.3 ms before its first packet, made each view)
+        self.tile_faces = np.diff(surface.tiles.start)
+        self.tile_candidates = np.diff(surface.suggestive_tile_start)
+        self.tile_vertices = np.diff(surface.tile_own_start) + np.diff(surface.tile_foreign_start)
         self.n_edges = len(surface.edges)
         self._node_of: dict[str, np.ndarray] = {}
         self._buffers: dict[str, np.ndarray] = {}

@@ -120,7 +120,7 @@ class _GraphRun:
         """Take ready tasks until none is left (or one failed)."""
         with self.changed:
             while True:
-                while not self.ready and self.left and self.error is None:
+                while not self.ready and self.left > 0 and self.error is None:
                     self.changed.wait()
                 if not self.ready or self.error is not None:
                     return
