@@ -34,12 +34,14 @@ def _chain(start, end, n_nodes, work, marks, links):
     to_node[:] = -1
     has_pred[:] = False
     seen[:] = False
+    # node numbers as uint32: no negative-index wraparound (fcvr_vtk.jit)
+    start_u, end_u = start.view(np.uint32), end.view(np.uint32)
     for i in range(m - 1, -1, -1):  # the lowest segment at each node wins
-        from_node[start[i]] = i
-        to_node[end[i]] = i
+        from_node[start_u[i]] = i
+        to_node[end_u[i]] = i
     for i in range(m):
-        j = from_node[end[i]]
-        link = j >= 0 and to_node[start[j]] == i
+        j = from_node[end_u[i]]
+        link = j >= 0 and to_node[start_u[j]] == i
         succ[i] = j if link else -1
         if link:
             has_pred[j] = True
@@ -107,6 +109,7 @@ def polylines(
 def _drop_short(offsets, conn, points, strength, min_length):
     n_lines = len(offsets) - 1
     keep = np.zeros(n_lines, np.bool_)
+    conn = conn.view(np.uint64)  # node numbers: no negative-index wraparound (fcvr_vtk.jit)
     for c in range(n_lines):
         length = 0.0
         for i in range(offsets[c], offsets[c + 1] - 1):
@@ -119,7 +122,7 @@ def _drop_short(offsets, conn, points, strength, min_length):
     local = np.full(len(points), -1, np.int32)
     new_offsets = np.zeros(n_lines + 1, np.int64)
     new_conn = np.empty(len(conn), np.int64)
-    old = np.empty(len(points), np.int32)
+    old = np.empty(len(points), np.uint32)
     lines = n = used = 0
     for c in range(n_lines):
         if not keep[c]:

@@ -253,11 +253,14 @@ def number(start, end, node_of, node_edge, first, last):
     """Nodes of the segments: each crossed edge numbered in order of first use. Writes the edge
     of each node into ``node_edge`` (room for 2 · len(start)) and each segment's start and end
     node into ``first`` and ``last``; returns the number of nodes. ``node_of`` (one int32 per
-    mesh edge, all −1) is scratch, left all −1 again."""
+    mesh edge, all −1) is scratch, left all −1 again. Edges are read as uint32 (no
+    negative-index wraparound, :mod:`fcvr_vtk.jit`)."""
     count = 0
+    start_u, end_u = start.view(np.uint32), end.view(np.uint32)
+    node_edge_u = node_edge.view(np.uint32)
     for i in range(len(start)):
         for side in range(2):
-            e = start[i] if side == 0 else end[i]
+            e = start_u[i] if side == 0 else end_u[i]
             if node_of[e] < 0:
                 node_of[e] = count
                 node_edge[count] = e
@@ -267,7 +270,7 @@ def number(start, end, node_of, node_edge, first, last):
             else:
                 last[i] = node_of[e]
     for k in range(count):
-        node_of[node_edge[k]] = -1
+        node_of[node_edge_u[k]] = -1
     return count
 
 
@@ -277,9 +280,10 @@ def node_segments(first, last, node_from, node_to):
     ``node_from`` and ``node_to`` (one entry per node)."""
     node_from[:] = -1
     node_to[:] = -1
+    first_u, last_u = first.view(np.uint32), last.view(np.uint32)  # no wraparound (jit.py)
     for i in range(len(first) - 1, -1, -1):
-        node_from[first[i]] = i
-        node_to[last[i]] = i
+        node_from[first_u[i]] = i
+        node_to[last_u[i]] = i
 
 
 @inline
@@ -297,7 +301,10 @@ def _edge_ends(edges, node_edge, lo, n, ends):
     """The two vertices of the edges of nodes [lo, lo + n) into ``ends[0, :n]`` and ``ends[1,
     :n]``. A loop of its own: its loads do not depend on one another, so many are in flight at
     once, and the loops after it read the vertices' data without first waiting for the edge
-    (chest CT: suggestive nodes 19.4 → 16.5 ms, contour nodes 7.0 → 6.2)."""
+    (chest CT: suggestive nodes 19.4 → 16.5 ms, contour nodes 7.0 → 6.2). The callers pass
+    ``edges`` and ``node_edge`` viewed as uint32 and ``ends`` uint32: no negative-index
+    wraparound on these indices (:mod:`fcvr_vtk.jit`; suggestive nodes 13.7 → 12.9 ms,
+    contour nodes 5.9 → 5.1)."""
     for i in range(n):
         edge = node_edge[lo + i]
         ends[0, i], ends[1, i] = edges[edge, 0], edges[edge, 1]
@@ -309,10 +316,11 @@ def contour_nodes(edges, node_edge, lo, hi, points, facings, gradient, gradient_
     """Crossing points of n·v = 0 on nodes [lo, hi), from n·v at the edges' ends
     (``facings``, :func:`tile_segments`), and their strength, |∇f| relative to its median on
     the surface; in chunks of :data:`NODE_CHUNK` nodes (:func:`_edge_ends`)."""
-    ends = np.empty((2, NODE_CHUNK), np.int32)
+    ends = np.empty((2, NODE_CHUNK), np.uint32)
+    edges_u, node_edge_u = edges.view(np.uint32), node_edge.view(np.uint32)
     for c0 in range(lo, hi, NODE_CHUNK):
         n = min(hi - c0, NODE_CHUNK)
-        _edge_ends(edges, node_edge, c0, n, ends)
+        _edge_ends(edges_u, node_edge_u, c0, n, ends)
         for i in range(n):
             k, a, b = c0 + i, ends[0, i], ends[1, i]
             t = _fraction(facings[a], facings[b])
@@ -415,7 +423,8 @@ def suggestive_nodes(edges, edge_faces, irregular, faces, node_edge, node_from, 
     one loop with the gathers and the branches), then the gradients. Chest CT: 28.5 → 16.8 ms
     (best of 11, interleaved), the same bits.
     """
-    ends = np.empty((2, NODE_CHUNK), np.int32)
+    ends = np.empty((2, NODE_CHUNK), np.uint32)
+    edges_u, node_edge_u = edges.view(np.uint32), node_edge.view(np.uint32)
     # one 1-D array per coordinate (rows of one 2-D array kept the loop below scalar)
     cx, cy, cz = np.empty(NODE_CHUNK), np.empty(NODE_CHUNK), np.empty(NODE_CHUNK)
     mx, my, mz = np.empty(NODE_CHUNK), np.empty(NODE_CHUNK), np.empty(NODE_CHUNK)
@@ -424,7 +433,7 @@ def suggestive_nodes(edges, edge_faces, irregular, faces, node_edge, node_from, 
     ex, ey, ez = e[0], e[1], e[2]  # scalars: the compiler cannot tell e from the chunk's arrays
     for c0 in range(lo, hi, NODE_CHUNK):
         n = min(hi - c0, NODE_CHUNK)
-        _edge_ends(edges, node_edge, c0, n, ends)
+        _edge_ends(edges_u, node_edge_u, c0, n, ends)
         for i in range(n):  # crossing point c and interpolated normal m
             k, a, b = c0 + i, ends[0, i], ends[1, i]
             t = _fraction(np.float64(values[a]), np.float64(values[b]))
@@ -447,7 +456,7 @@ def suggestive_nodes(edges, edge_faces, irregular, faces, node_edge, node_from, 
             passes[i] = ok
         for i in range(n):  # D_ŵ κ_r where the angle test passes
             k, wx, wy, wz = c0 + i, rx[i], ry[i], rz[i]
-            edge = node_edge[k]
+            edge = node_edge_u[k]
             along = area = 0.0
             s0, s1 = node_from[k], node_to[k]
             pair = (passes[i] and s0 >= 0 and s1 >= 0
