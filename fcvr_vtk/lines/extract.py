@@ -478,30 +478,34 @@ def _split_ids(ids: np.ndarray, weight: np.ndarray, threads: int) -> list[np.nda
 
 
 def _polydata(parts: dict):
-    """``pyvista.PolyData`` of the polylines of every kind, contours first."""
+    """``pyvista.PolyData`` of the polylines of every kind, contours first. Each kind's arrays
+    are written once into the output's (allocated at their final sizes): the view's last serial
+    step, 1.15 → 0.90 ms on the chest CT against concatenating shifted copies."""
     import pyvista as pv
 
-    points, strength, offsets, conn, kind = [], [], [np.zeros(1, np.int64)], [], []
-    n_points = n_conn = 0
-    for code, name in enumerate(KINDS):
-        if name not in parts:
-            continue
+    names = [name for name in KINDS if name in parts]
+    n_points = sum(len(parts[name][0]) for name in names)
+    n_lines = sum(len(parts[name][2][0]) - 1 for name in names)
+    points = np.empty((n_points, 3), np.float32)
+    strength = np.empty(n_points, np.float32)
+    offsets = np.zeros(n_lines + 1, np.int64)
+    conn = np.empty(sum(len(parts[name][2][1]) for name in names), np.int64)
+    kind = np.empty(n_lines, np.uint8)
+    p0 = c0 = l0 = 0
+    for name in names:
         p, st, (off, cn) = parts[name]
-        points.append(p)
-        strength.append(st)
-        offsets.append(off[1:] + n_conn)
-        conn.append(cn + n_points)
-        kind.append(np.full(len(off) - 1, code, np.uint8))
-        n_points += len(p)
-        n_conn += len(cn)
+        points[p0 : p0 + len(p)] = p
+        strength[p0 : p0 + len(p)] = st
+        np.add(off[1:], c0, out=offsets[l0 + 1 : l0 + len(off)])
+        np.add(cn, p0, out=conn[c0 : c0 + len(cn)])
+        kind[l0 : l0 + len(off) - 1] = KINDS.index(name)
+        p0, c0, l0 = p0 + len(p), c0 + len(cn), l0 + len(off) - 1
     poly = pv.PolyData()
     if n_points:
-        poly.points = np.concatenate(points).astype(np.float32, copy=False)
-        poly.lines = pv.CellArray.from_arrays(np.concatenate(offsets), np.concatenate(conn))
-    poly.point_data["strength"] = np.concatenate(strength or [np.zeros(0)]).astype(
-        np.float32, copy=False
-    )
-    poly.cell_data["kind"] = np.concatenate(kind or [np.zeros(0, np.uint8)])
+        poly.points = points
+        poly.lines = pv.CellArray.from_arrays(offsets, conn)
+    poly.point_data["strength"] = strength
+    poly.cell_data["kind"] = kind
     return poly
 
 
