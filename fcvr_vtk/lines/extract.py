@@ -277,7 +277,8 @@ class LineExtractor:
                 n += count[column]
             start, end, face, *gradient = (b[:n] for b in buffers[column])
             gradient = gradient[0] if gradient else _NO_GRADIENT
-            face = face.copy()  # they outlive the view, as the next one's seeds
+            if kind == "contours":  # the next view's seeds (the suggestive ones: kept's)
+                face = face.copy()
             m = len(start)
             node_edge = scratch.buffer(f"node edge {kind}", 2 * m, np.int32)
             first, last = (scratch.buffer(f"{s} {kind}", m, np.int32) for s in ("first", "last"))
