@@ -68,12 +68,6 @@ FRONT_SLACK = 0.05
 #: fewest faces (or crossing points) per per-view packet run beside another: below that,
 #: handing a packet to a second thread costs more than it saves
 VIEW_PACKET = 1 << 14
-#: runs of tiles per thread of a view's segments: the threads take them as they come free, so a
-#: thread held up (another process, the memory's two speeds) or a run that costs more than its
-#: weight says leaves the other less idle (1 per thread: a 2-thread view's two runs ended up to
-#: 17 ms apart on the chest CT; 1, 2, 4 per thread on a machine whose second core was busy:
-#: best 60.5, 58.9, 63.9 ms wall, within the noise)
-SEGMENT_SHARES = 2
 
 
 def _kinds(kinds: str | Iterable[str]) -> tuple[str, ...]:
@@ -240,7 +234,7 @@ class LineExtractor:
             int(face_count.sum()) + int(candidate_count.sum())
         ) / max(1, len(surface.faces) * len(selected))
         weight = scratch.tile_vertices + face_count + candidate_count
-        parts = _split_ids(union, weight, threads * SEGMENT_SHARES if threads > 1 else 1)
+        parts = _split_ids(union, weight, threads)
         with_radial = "suggestive" in selected
         # each part's segments in its own slice of buffers with room for all of its faces
         room = [(int(face_count.take(p).sum()), int(candidate_count.take(p).sum())) for p in parts]
