@@ -46,6 +46,7 @@ from ..errors import FcvrError, ParameterError
 from ..scene import Clip, Region
 from ..volume import Volume
 from ..volume_input import VolumeLike, as_volume
+from ..jit import kernel
 from . import chain, crossings, tiles
 from .parallel import Graph, packets, resolve_threads
 from .surface import IsoSurface, build_surface
@@ -226,19 +227,20 @@ class LineExtractor:
         off = np.zeros(count, bool)
         contour_on = selected.get("contours", off)
         suggestive_on = selected.get("suggestive", off)
-        visited = contour_on | suggestive_on
-        union = np.flatnonzero(visited)
-        face_count = scratch.tile_faces * contour_on
-        candidate_count = scratch.tile_candidates * suggestive_on
-        self.timings["faces_visited"] = (
-            int(face_count.sum()) + int(candidate_count.sum())
-        ) / max(1, len(surface.faces) * len(selected))
-        weight = scratch.tile_vertices + face_count + candidate_count
-        parts = _split_ids(union, weight, threads)
+        visited = scratch.buffer("visited", count, np.bool_)
+        union = scratch.buffer("union", count, np.int64)
+        sums = scratch.buffer("tile sums", count, np.int64, 3)
+        n = _visited_tiles(contour_on, suggestive_on, scratch.tile_faces, scratch.tile_candidates,
+                           scratch.tile_vertices, visited, union, sums)
+        union, sums = union[:n], sums[:n]
+        faces, candidates = (int(sums[-1, 1]), int(sums[-1, 2])) if n else (0, 0)
+        self.timings["faces_visited"] = (faces + candidates) / max(
+            1, len(surface.faces) * len(selected)
+        )
+        parts, room = _split_ids(union, sums, threads)
         with_radial = "suggestive" in selected
         # each part's segments in its own slice of buffers with room for all of its faces
-        room = [(int(face_count.take(p).sum()), int(candidate_count.take(p).sum())) for p in parts]
-        total_c, total_s = (sum(r[i] for r in room) for i in range(2))
+        total_c, total_s = faces, candidates
         buffers = [scratch.buffer(f"contour {i}", total_c, np.int32) for i in range(3)], [
             scratch.buffer(f"suggestive {i}", total_s, np.int32) for i in range(3)
         ] + [scratch.buffer("gradient", total_s, np.float32, 4)]
@@ -462,14 +464,46 @@ def tiles_of(surface: IsoSurface, face_ids: np.ndarray) -> np.ndarray:
     return out
 
 
-def _split_ids(ids: np.ndarray, weight: np.ndarray, threads: int) -> list[np.ndarray]:
-    """``ids`` cut into one run of about equal total ``weight`` per thread (fewer when light)."""
+@kernel
+def _visited_tiles(contour_on, suggestive_on, tile_faces, tile_candidates, tile_vertices,
+                   visited, union, sums):
+    """The tiles either kind searches: ``visited`` (one bool per tile), their ids in order into
+    ``union`` and, in the rows of ``sums``, the running totals over them of the split's weight
+    (vertices evaluated and faces searched), of the contour faces and of the suggestive
+    candidates; returns how many. One pass, not a dozen numpy passes over every tile (0.8 ms of
+    the chest CT view's serial start)."""
+    n = weight = faces = candidates = 0
+    for t in range(len(visited)):
+        on = contour_on[t] | suggestive_on[t]
+        visited[t] = on
+        if on:
+            f, c = tile_faces[t] * contour_on[t], tile_candidates[t] * suggestive_on[t]
+            weight += tile_vertices[t] + f + c
+            faces += f
+            candidates += c
+            union[n] = t
+            sums[n, 0], sums[n, 1], sums[n, 2] = weight, faces, candidates
+            n += 1
+    return n
+
+
+def _split_ids(ids: np.ndarray, sums: np.ndarray, threads: int):
+    """``ids`` cut into one run of about equal total weight per thread (fewer when light), from
+    the running totals of :func:`_visited_tiles`; with each run's (contour faces, suggestive
+    candidates)."""
     if len(ids) == 0:
-        return []
-    cum = np.cumsum(weight.take(ids))
+        return [], []
+    cum = sums[:, 0]
     count = max(1, min(threads, int(cum[-1]) // VIEW_PACKET))
     cuts = np.searchsorted(cum, [round(p * cum[-1] / count) for p in range(1, count)])
-    return [part for part in np.split(ids, cuts) if len(part)]
+    bounds = [0, *cuts.tolist(), len(ids)]
+    parts, room = [], []
+    for a, b in zip(bounds[:-1], bounds[1:]):
+        if b > a:
+            before = sums[a - 1, 1:] if a else (0, 0)
+            parts.append(ids[a:b])
+            room.append((int(sums[b - 1, 1] - before[0]), int(sums[b - 1, 2] - before[1])))
+    return parts, room
 
 
 def _polydata(parts: dict):
