@@ -9,16 +9,17 @@ draws its frame for it — the follower observes the scene first (:meth:`attach`
 renderer's handle is made) and hands over the new lines without a render of its own — so the
 slider's hot path draws one frame per change, lines or not.
 
-The view-independent stage (isosurface and its derivatives, 0.2–0.7 s for a 256³ scan, about
-1.3–1.7 s for a full-size CT on two cores) depends only on the isovalue. It is built on a worker thread — numpy and VTK
-release the GIL, so the window stays responsive while an isovalue slider is dragged — and only
-for the latest isovalue asked for. Per-view extraction runs on the GUI thread where it takes
-tens of ms (surfaces up to :data:`WORKER_FACES` faces), keeping the one-frame-per-change hot
-path above; on larger surfaces (a full-size CT: 0.2–0.3 s of CPU for a full-mode view) it runs
-on a view worker instead (the kernels release the GIL), for the latest camera asked for, and
-the lines are drawn when they arrive, so the GUI thread is never held up by them. The compiled
-kernels are compiled (or loaded from numba's on-disk cache) on a worker at start-up, and the
-builders wait for that, so the GUI thread never runs the compiler.
+The view-independent stage (isosurface and its derivatives, 0.1–0.4 s for a 256³ scan, about
+1.1–1.3 s for a full-size CT on two cores; BENCHMARKS.md) depends only on the isovalue. It is
+built on a worker thread — numpy and VTK release the GIL, so the window stays responsive while
+an isovalue slider is dragged — and only for the latest isovalue asked for. Per-view extraction
+runs on the GUI thread where it takes a few ms to tens of ms (surfaces up to
+:data:`WORKER_FACES` faces), keeping the one-frame-per-change hot path above; on larger
+surfaces (a full-size CT: about 85 ms of CPU for a full-mode view, 42 ms wall on two threads)
+it runs on a view worker instead (the kernels release the GIL), for the latest camera asked
+for, and the lines are drawn when they arrive, so the GUI thread is never held up by them.
+The compiled kernels are compiled (or loaded from numba's on-disk cache) on a worker at
+start-up, and the builders wait for that, so the GUI thread never runs the compiler.
 """
 
 from __future__ import annotations

@@ -51,11 +51,36 @@ def test_interactive_mode_searches_near_the_previous_lines_farther_after_a_large
 def test_tile_neighbourhoods_are_symmetric_and_hold_the_tile(extractor):
     tiles = extractor.surface.tiles
     own = np.arange(tiles.count)
-    assert (tiles.neighbours == own).any(axis=0).all()
-    offsets, cols = np.nonzero(tiles.neighbours < tiles.count)
-    pairs = set(zip(cols.tolist(), tiles.neighbours[offsets, cols].tolist()))
+    assert (tiles.neighbours == own[:, None]).any(axis=1).all()
+    rows, offsets = np.nonzero(tiles.neighbours < tiles.count)
+    pairs = set(zip(rows.tolist(), tiles.neighbours[rows, offsets].tolist()))
     assert all((b, a) in pairs for a, b in pairs)
     assert np.array_equal(np.bincount(tiles.face_tile), np.diff(tiles.start))
+
+
+def _dilated(tiles, face_ids: np.ndarray, rings: int) -> np.ndarray:
+    """The slow obvious :meth:`Tiles.around`: the seed tiles, then ``rings`` times every tile
+    with a neighbour on (a whole-grid dilation over the neighbour table)."""
+    on = np.zeros(tiles.count + 1, bool)
+    on[tiles.face_tile[face_ids]] = True
+    for _ in range(rings):
+        on[: tiles.count] = np.logical_or.reduce(on[tiles.neighbours], axis=1)
+    return on[: tiles.count]
+
+
+@pytest.mark.parametrize("kind", ["contours", "suggestive"])
+def test_the_tiles_around_the_lines_are_those_a_dilation_of_the_grid_reaches(extractor, kind):
+    follow = extractor.clone()
+    follow.extract(Camera(azimuth=35, elevation=15))
+    tiles, seeds = extractor.surface.tiles, follow._previous[kind]
+    assert len(seeds)
+    reached = []
+    for rings in range(5):
+        near = tiles.around(seeds, rings)
+        assert near.dtype == bool and np.array_equal(near, _dilated(tiles, seeds, rings))
+        reached.append(near.sum())
+    assert reached[0] < reached[1] < reached[2] < tiles.count  # a real search, not everything
+    assert not tiles.around(seeds[:0], 3).any()
 
 
 def test_small_packets_on_many_threads_give_bitwise_the_same_lines(extractor, monkeypatch):

@@ -46,9 +46,9 @@ class Tiles:
         Faces of tile t are ``faces[start[t]:start[t + 1]]``.
     block : (T,) int64
         The block each tile lies in.
-    neighbours : (27, T) int32
-        Row j: the tile at the j-th offset of the 3×3×3 neighbourhood of each tile (offset 0
-        included), T where none. Offset-major, so that a dilation is 27 contiguous gathers.
+    neighbours : (T, 27) int32
+        Row t: the tiles at the 27 offsets of tile t's 3×3×3 neighbourhood (offset 0 included),
+        T where none; a tile's row is contiguous for :meth:`around`'s search.
     face_tile : (F,) int32
         The tile of each face.
     """
@@ -65,29 +65,65 @@ class Tiles:
     @classmethod
     def empty(cls) -> Tiles:
         i0 = np.zeros(0, np.int64)
-        return cls(np.zeros(1, np.int64), i0, np.zeros((27, 0), np.int32), i0.astype(np.int32))
+        return cls(np.zeros(1, np.int64), i0, np.zeros((0, 27), np.int32), i0.astype(np.int32))
 
     @classmethod
     def build(cls, start: np.ndarray, block: np.ndarray, coords: np.ndarray) -> Tiles:
         """Tiles from their face ranges ``start``, blocks and integer tile coordinates (T, 3)."""
         count = len(block)
-        neighbours = np.empty((27, count), np.int32)
+        neighbours = np.empty((count, 27), np.int32)
         _neighbour_table(np.asarray(coords, np.int64), neighbours)
         face_tile = np.repeat(np.arange(count, dtype=np.int32), np.diff(start))
         return cls(start, block, neighbours, face_tile)
 
     def around(self, face_ids: np.ndarray, rings: int) -> np.ndarray:
-        """Tiles within ``rings`` tiles of the tiles of ``face_ids`` (bool per tile)."""
-        on = np.zeros(self.count + 1, bool)  # the last entry: "no neighbour", never on
-        on[self.face_tile.take(face_ids)] = True
-        for _ in range(rings):
-            on[: self.count] = np.logical_or.reduce(on.take(self.neighbours), axis=0)
-        return on[: self.count]
+        """Tiles within ``rings`` tiles of the tiles of ``face_ids`` (bool per tile).
+
+        A breadth-first search from the seed tiles, each ring from the previous ring's new
+        tiles only. It replaced a dilation of the whole grid per ring (27 gathers of every
+        tile's flag), which took 8–10 ms per ring on the chest CT's 90,826 tiles on the GUI's
+        serial path and made interactive mode dearer than full mode."""
+        on = np.zeros(self.count + 1, np.uint8)
+        frontier = np.empty(self.count, np.uint32)
+        _around(
+            self.face_tile.view(np.uint32), face_ids, self.neighbours.view(np.uint32), rings, on,
+            frontier,
+        )
+        return on[: self.count].view(bool)
+
+
+@kernel
+def _around(face_tile, face_ids, neighbours, rings, on, frontier):
+    """:meth:`Tiles.around` into ``on`` (T + 1 zeros; entry T, "no neighbour", is held on
+    during the search so that it is never listed, and cleared at the end); ``frontier`` is
+    scratch for T tile ids. Tile indices unsigned (:mod:`fcvr_vtk.jit`, negative indices)."""
+    count = len(on) - 1
+    on[count] = 1
+    n = 0
+    for i in range(len(face_ids)):
+        t = face_tile[face_ids[i]]
+        if on[t] == 0:
+            on[t] = 1
+            frontier[n] = t
+            n += 1
+    first = 0
+    for _ in range(rings):
+        last = n
+        for i in range(first, last):
+            t = frontier[i]
+            for j in range(27):
+                u = neighbours[t, j]
+                if on[u] == 0:
+                    on[u] = 1
+                    frontier[n] = u
+                    n += 1
+        first = last
+    on[count] = 0
 
 
 @kernel
 def _neighbour_table(coords, out):
-    """``out[j, t]``: the tile at offset j (i fastest, then j, then k, each −1, 0, 1) of tile t,
+    """``out[t, j]``: the tile at offset j (i fastest, then j, then k, each −1, 0, 1) of tile t,
     whose integer coordinates are ``coords[t]``; T where there is none. A dense grid of tile
     numbers with a margin of one tile, so that no lookup wraps around or leaves it."""
     count = coords.shape[0]
@@ -105,7 +141,7 @@ def _neighbour_table(coords, out):
         for k in range(-1, 2):
             for j in range(-1, 2):
                 for i in range(-1, 2):
-                    out[col, t] = grid[z + k, y + j, x + i]
+                    out[t, col] = grid[z + k, y + j, x + i]
                     col += 1
 
 
