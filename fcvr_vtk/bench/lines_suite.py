@@ -177,7 +177,8 @@ def _stages(data) -> tuple[Table, Table | None]:
         note=(
             f"Median over {VIEWS} views {STEP_DEG:g}° apart (elevation 20°), after the first "
             "view drawn once untimed (as the window draws the first lines before the camera "
-            "moves). Goals (issue 12): "
+            "moves); a view's time is its whole `extract` call, the output PolyData included. "
+            "Goals (issue 12): "
             f"both kinds full ≤ {GOAL_VIEW_MS:g} ms per view on the ~4 M-face CT surface and "
             f"≤ {GOAL_VIEW_SMALL_MS:g} ms on ~0.6 M faces; view-independent ≤ {GOAL_VI_S:g} s on "
             f"the full-size CT, and an isovalue change to the first lines ≤ {GOAL_FIRST_LINES_S:g} s "
@@ -372,8 +373,8 @@ def _floor_s(ex: LineExtractor, camera: Camera) -> float:
     (it finds exactly those lines): the cost no seeded search can go below without misses."""
     full = ex.clone()
     full.extract(camera)
-    surface, eye = full.surface, eye_of(camera, full.volume)
     t0 = time.perf_counter()
+    surface, eye = full.surface, eye_of(camera, full.volume)
     selected = {k: tiles_of(surface, f) for k, f in full._previous.items() if len(f)}
     _polydata(full._lines(surface, eye, selected, full.threads, *THRESHOLDS))
     return time.perf_counter() - t0

@@ -187,8 +187,10 @@ class LineExtractor:
         if not (math.isfinite(min_length) and min_length >= 0):
             raise FcvrError(f"min_length must be a length ≥ 0 (mm), got {min_length}")
         surface = self.surface
-        eye = eye_of(camera, self.volume)
+        # the view's whole cost as a caller waits for it, output included (its PolyData, ~2 ms
+        # on the chest CT, serial, is a part of every view the window draws)
         t0 = time.perf_counter()
+        eye = eye_of(camera, self.volume)
         threads = self.threads if threads is None else resolve_threads(threads)
         parts: dict[str, tuple] = {}
         if len(surface.faces):
@@ -196,8 +198,9 @@ class LineExtractor:
             parts = self._lines(
                 surface, eye, selected, threads, min_angle_deg, min_strength, min_length
             )
+        lines = _polydata(parts)
         self.timings["view_dependent_s"] = time.perf_counter() - t0
-        return _polydata(parts)
+        return lines
 
     # -- per-view steps -------------------------------------------------------------------
     def _lines(
