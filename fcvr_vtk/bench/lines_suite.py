@@ -35,7 +35,7 @@ from .lines_reference import reference_lines, smoothed
 from .lines_cleanup import SHORT_PX, VIEW_PX, cleanup
 from .lines_process import compile_seconds, first_lines, on_worker
 from .load_suite import shared_data
-from .memory_probe import random_read_ns
+from .memory_probe import random_read_ns, two_thread_read_speedup
 from .result import Image, Plot, Series, SuiteResult, Table
 
 #: (name, file under ../shared/data, isovalue; None: the opening scene's)
@@ -48,6 +48,8 @@ SHARED = (
 )
 VIEWS = 8
 STEP_DEG = 3.0
+#: the thread-scaling table's column of the machine's own scaling (memory_probe)
+MACHINE_READS = "machine's reads speed-up before/after"
 PATH_STEPS_DEG = (2.0, 5.0, 10.0)
 #: issue 12's goals: per view (both kinds, full) on a ~4 M-face and on a ~0.6 M-face surface,
 #: the view-independent stage and the thread scaling on the full-size CT, peak memory
@@ -264,7 +266,9 @@ def _scaling(data) -> Table:
             for camera in path:
                 e.extract(camera, threads=t)
 
+        machine = [two_thread_read_speedup()]
         view = _interleaved(views, rounds=5)
+        machine.append(two_thread_read_speedup())
         n = len(cameras)
         rows.append(
             {
@@ -277,6 +281,7 @@ def _scaling(data) -> Table:
                 "view 2 threads ms": 1000 * view[2][0] / n,
                 "view CPU 1/2 threads ms": "/".join(f"{1000 * view[t][1] / n:.1f}" for t in (1, 2)),
                 "view speed-up": view[1][0] / view[2][0],
+                MACHINE_READS: "/".join(f"{m:.2f}" for m in machine),
             }
         )
     return Table(
@@ -286,7 +291,10 @@ def _scaling(data) -> Table:
         note=(
             f"Goal ≥ {GOAL_SCALING}× (the thesis gained 40–67 %, Table 3.1). Medians of runs "
             "alternating 1 and 2 threads (the machine is shared; CPU: process time). Per view: "
-            f"the {VIEWS} views of the path, per view. Outputs are identical."
+            f"the {VIEWS} views of the path, per view. Outputs are identical. Machine's reads: "
+            "the same random reads as the memory probe on 1 and on 2 threads, just before and "
+            "just after the views (memory_probe.two_thread_read_speedup): what latency-bound "
+            "work gained from the second CPU at that moment."
         ),
     )
 
@@ -467,7 +475,9 @@ def run(quick: bool = False) -> SuiteResult:
         f"({full_scaling[0]['stage speed-up']:.2f}× from 1 to 2 threads), isovalue change to "
         f"first lines {full[0]['iso → first lines s']:.2f} s, per view (both kinds, full) "
         f"{full[0]['both ms']:.0f} ms (memory {full[0]['memory ns/read']} ns per random read "
-        "before/after), "
+        f"before/after; {full_scaling[0]['view speed-up']:.2f}× from 1 to 2 threads, the "
+        "machine's random reads "
+        f"{full_scaling[0][MACHINE_READS]}× before/after), "
         f"{full[0]['faces visited %']:.0f} % of the faces visited"
         if full
         else "Quick run (no full-size CT)"
