@@ -283,10 +283,9 @@ def test_lines_of_a_large_surface_are_extracted_off_the_gui_thread(window, qtbot
     """On a full-size CT a full-mode view costs about 85 ms of CPU (BENCHMARKS.md), close to
     the 100 ms the GUI thread may stall, and more on a slower or busier machine: surfaces above
     WORKER_FACES faces are extracted on the view worker, for the latest camera, and drawn when
-    they arrive. Stand-in: the embedded abdomen CT with
-    the threshold at 0 (a test may not load the 144 MB chest CT). Asserted: no extraction runs
-    on the GUI thread while the camera moves or after it stops, and the lines shown at rest are
-    those of the last camera."""
+    they arrive. Stand-in: the embedded abdomen CT with the threshold at 0 (a test may not load
+    the 144 MB chest CT). Asserted: no extraction runs on the GUI thread while the camera moves
+    or after it stops, and the lines shown at rest are those of the last camera."""
     import threading
 
     from fcvr_app import line_follow

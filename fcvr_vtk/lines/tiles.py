@@ -81,8 +81,8 @@ class Tiles:
 
         A breadth-first search from the seed tiles, each ring from the previous ring's new
         tiles only. It replaced a dilation of the whole grid per ring (27 gathers of every
-        tile's flag), which took 8–10 ms per ring on the chest CT's 90,826 tiles on the GUI's
-        serial path and made interactive mode dearer than full mode."""
+        tile's flag): on the chest CT's 90,826 tiles, at a 3° step, 16–21 ms per view against
+        6.4–7.6 ms (both beside a test run), on the view's serial path (docs/lines.md)."""
         on = np.zeros(self.count + 1, np.uint8)
         frontier = np.empty(self.count, np.uint32)
         _around(
