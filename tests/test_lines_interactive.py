@@ -81,6 +81,9 @@ def test_the_tiles_around_the_lines_are_those_a_dilation_of_the_grid_reaches(ext
         reached.append(near.sum())
     assert reached[0] < reached[1] < reached[2] < tiles.count  # a real search, not everything
     assert not tiles.around(seeds[:0], 3).any()
+    for bad in (-1, len(tiles.face_tile)):
+        with pytest.raises(IndexError, match=f"face {bad} is not one of the surface's"):
+            tiles.around(np.append(seeds, bad), 1)
 
 
 def test_small_packets_on_many_threads_give_bitwise_the_same_lines(extractor, monkeypatch):

@@ -133,3 +133,41 @@ def test_a_view_does_not_depend_on_the_views_before_it(extractor):
         for camera in cameras + cameras[::-1]:
             fresh = extractor.clone().extract(camera, threads=threads)
             assert_same(fresh, follow.extract(camera, threads=threads))
+
+
+@pytest.mark.parametrize("threads", [1, 2, 3])
+@pytest.mark.parametrize("weight", [1000, 5 * extract_module.VIEW_PACKET, 10**7])
+def test_the_tile_runs_cover_the_visited_tiles_once_largest_share_first(threads, weight):
+    """The runs of the tile pass (extract._split_ids) cut the visited tiles into pieces of the
+    guided shares' weights: every tile once, in order, the rooms adding up to the totals, each
+    run's weight its share's to within a tile, and no run below a packet when split."""
+    rng = np.random.default_rng(7)
+    tile_weight = rng.integers(1, 2 * max(1, weight // 20_000), 20_000)
+    tile_weight = tile_weight * weight // tile_weight.sum() + 1
+    faces, candidates = rng.integers(0, 40, (2, len(tile_weight)))
+    sums = np.cumsum(np.column_stack([tile_weight, faces, candidates]), axis=0)
+    ids = np.sort(rng.choice(10**6, len(tile_weight), replace=False))
+    shares = extract_module._guided_shares(int(sums[-1, 0]), threads)
+    assert math.isclose(sum(shares), 1.0) and shares == sorted(shares, reverse=True)
+    assert len(shares) % threads == 0 or len(shares) < threads
+    if weight >= 10**7 and threads > 1:
+        assert len(shares) == 3 * threads
+    if len(shares) > 1:
+        assert min(shares) * sums[-1, 0] >= extract_module.VIEW_PACKET
+    parts, room = extract_module._split_ids(ids, sums, threads)
+    assert len(parts) == len(shares)
+    assert np.array_equal(np.concatenate(parts), ids)
+    assert np.array_equal(np.sum(room, axis=0), sums[-1, 1:])
+    at = np.cumsum([0, *map(len, parts)])
+    got = np.diff(np.concatenate([[0], sums[at[1:] - 1, 0]]))
+    assert np.all(np.abs(got - np.array(shares) * sums[-1, 0]) <= tile_weight.max())
+
+
+def test_two_threads_split_a_big_tile_pass_in_three_rounds():
+    assert extract_module._guided_shares(10**7, 2) == pytest.approx(
+        [0.35, 0.35, 0.1, 0.1, 0.05, 0.05]
+    )
+    assert extract_module._guided_shares(10**7, 1) == [1.0]
+    # a round too small for a packet stays in the first
+    weight = 12 * extract_module.VIEW_PACKET
+    assert extract_module._guided_shares(weight, 2) == pytest.approx([0.4, 0.4, 0.1, 0.1])

@@ -82,13 +82,17 @@ class Tiles:
         A breadth-first search from the seed tiles, each ring from the previous ring's new
         tiles only. It replaced a dilation of the whole grid per ring (27 gathers of every
         tile's flag): on the chest CT's 90,826 tiles, at a 3° step, 16–21 ms per view against
-        6.4–7.6 ms (both beside a test run), on the view's serial path (docs/lines.md)."""
+        6.4–7.6 ms (both beside a test run), on the view's serial path (docs/lines.md).
+        A face id outside the surface raises ``IndexError``."""
         on = np.zeros(self.count + 1, np.uint8)
         frontier = np.empty(self.count, np.uint32)
-        _around(
+        bad = _around(
             self.face_tile.view(np.uint32), face_ids, self.neighbours.view(np.uint32), rings, on,
             frontier,
         )
+        if bad >= 0:
+            faces = len(self.face_tile)
+            raise IndexError(f"face {face_ids[bad]} is not one of the surface's {faces}")
         return on[: self.count].view(bool)
 
 
@@ -96,8 +100,14 @@ class Tiles:
 def _around(face_tile, face_ids, neighbours, rings, on, frontier):
     """:meth:`Tiles.around` into ``on`` (T + 1 zeros; entry T, "no neighbour", is held on
     during the search so that it is never listed, and cleared at the end); ``frontier`` is
-    scratch for T tile ids. Tile indices unsigned (:mod:`fcvr_vtk.jit`, negative indices)."""
+    scratch for T tile ids. Tile indices unsigned (:mod:`fcvr_vtk.jit`, negative indices).
+    Returns −1, or the position in ``face_ids`` of the first id that is not a face (the kernel
+    reads without bounds checks: a bad id would read past ``face_tile``)."""
     count = len(on) - 1
+    n_faces = len(face_tile)
+    for i in range(len(face_ids)):
+        if face_ids[i] < 0 or face_ids[i] >= n_faces:
+            return i
     on[count] = 1
     n = 0
     for i in range(len(face_ids)):
@@ -119,6 +129,7 @@ def _around(face_tile, face_ids, neighbours, rings, on, frontier):
                     n += 1
         first = last
     on[count] = 0
+    return -1
 
 
 @kernel
