@@ -1,8 +1,14 @@
 """Keep the object-space line drawing in step with the camera and the scene.
 
-While the user drags, lines are re-extracted in the extractor's cheap ``interactive`` mode at
-most every :data:`INTERACTIVE_INTERVAL_MS`; when the camera comes to rest a ``full`` extraction
-replaces them, so a still frame never misses a line. ``scene.lines.mode`` can pin either mode.
+While the user drags, lines are re-extracted at most every :data:`INTERACTIVE_INTERVAL_MS`; when
+the camera comes to rest a ``full`` extraction replaces them, so a still frame never misses a
+line. In ``scene.lines.mode`` "auto" the drag uses the extractor's ``interactive`` mode only
+where it pays: its views are timed against the full ones of the same surface, and once one costs
+more than :data:`INTERACTIVE_GAIN` of a full view the drag draws full-mode lines, which miss
+nothing. On real scans lines lie near almost every face and interactive views cost more than
+full ones (BENCHMARKS.md, "Interactive against full mode": 1.04–1.43× on every shared scan, the
+seeded search itself included); on smooth shapes they cost less. ``scene.lines.mode`` can pin
+either mode.
 
 A scene change that moves the lines (isovalue, camera, kinds) is followed before the renderer
 draws its frame for it — the follower observes the scene first (:meth:`attach` comes after the
@@ -34,6 +40,9 @@ from fcvr_vtk.lines.warmup import warm_up
 from fcvr_vtk.region import cut_scene_lines
 
 INTERACTIVE_INTERVAL_MS = 60
+#: in "auto" mode the drag keeps interactive mode while its views cost less than this share of
+#: the surface's last full view (a gain smaller than that is not worth the lines it may miss)
+INTERACTIVE_GAIN = 0.9
 #: surfaces with more faces than this have their per-view extractions on the view worker
 WORKER_FACES = 1_000_000
 #: scene paths whose change can change the lines (colour and width only restyle them)
@@ -48,7 +57,8 @@ class LineFollower(QtCore.QObject):
     """Extracts lines for the view's camera and hands them to the renderer's line overlay."""
 
     _built = QtCore.Signal(object)  # a LineExtractor whose surface is ready (from the worker)
-    _viewed = QtCore.Signal(object, object)  # (extractor, lines) from the view worker
+    #: (extractor, lines, (mode, seconds)) from the view worker
+    _viewed = QtCore.Signal(object, object, object)
 
     def __init__(self, view, volume, scene, parent=None) -> None:
         """Observes ``scene`` from now on; make it before the renderer's handle (see above)."""
@@ -62,6 +72,8 @@ class LineFollower(QtCore.QObject):
         self._viewing: threading.Thread | None = None
         self._pending: dict | None = None  # the latest view asked for while one is extracted
         self._viewed.connect(self._on_viewed)
+        #: the last view's seconds per mode, on the current extractor's surface
+        self.view_seconds: dict[str, float] = {}
         self._moving = False
         self._timer = QtCore.QTimer(self, singleShot=True, interval=INTERACTIVE_INTERVAL_MS)
         self._timer.timeout.connect(self._refresh_moving)
@@ -104,7 +116,7 @@ class LineFollower(QtCore.QObject):
                 self._build()
             return
         lines = self.scene.lines
-        mode = {"auto": "interactive" if moving else "full"}.get(lines.mode, lines.mode)
+        mode = lines.mode if lines.mode != "auto" else self._auto_mode(moving)
         request = {
             "camera": camera if camera is not None else self.view.renderer.GetActiveCamera(),
             "kinds": kinds,
@@ -113,12 +125,22 @@ class LineFollower(QtCore.QObject):
             "min_strength": lines.min_strength,
         }
         if len(self._extractor.surface.faces) <= WORKER_FACES:
-            self._show(self._extractor.extract(**request), render)
+            polydata = self._extractor.extract(**request)
+            self.view_seconds[mode] = self._extractor.timings["view_dependent_s"]
+            self._show(polydata, render)
             return
         request["camera"] = _snapshot(request["camera"])  # a vtkCamera stays on this thread
         self._pending = request
         if self._viewing is None:
             self._view()
+
+    def _auto_mode(self, moving: bool) -> str:
+        """The mode "auto" stands for: full at rest; while moving interactive, unless an
+        interactive view of this surface cost more than :data:`INTERACTIVE_GAIN` of its last
+        full view."""
+        full, interactive = (self.view_seconds.get(m) for m in ("full", "interactive"))
+        pays = full is None or interactive is None or interactive < INTERACTIVE_GAIN * full
+        return "interactive" if moving and pays else "full"
 
     def close(self) -> None:
         self._timer.stop()
@@ -136,15 +158,19 @@ class LineFollower(QtCore.QObject):
         extractor = self._extractor
 
         def work() -> None:
-            self._viewed.emit(extractor, extractor.extract(**request))
+            lines = extractor.extract(**request)
+            cost = request["mode"], extractor.timings["view_dependent_s"]
+            self._viewed.emit(extractor, lines, cost)
 
         self._viewing = threading.Thread(target=work, name="fcvr-line-view", daemon=True)
         self._viewing.start()
 
-    def _on_viewed(self, extractor: LineExtractor, polydata) -> None:
+    def _on_viewed(self, extractor: LineExtractor, polydata, cost: tuple[str, float]) -> None:
         self._viewing = None
         if self._view_closed():
             return
+        if extractor is self._extractor:
+            self.view_seconds[cost[0]] = cost[1]
         if extractor is self._extractor and self.handle is not None and self.kinds():
             # while the mouse drags, the interactor's next frame shows them
             self._show(polydata, render=not self._moving)
@@ -171,6 +197,7 @@ class LineFollower(QtCore.QObject):
             return
         self._extractor = extractor
         self._pending = None  # asked of the previous surface
+        self.view_seconds = {}  # another surface: its modes' costs are measured anew
         self.refresh(moving=self._moving)
 
     def _view_closed(self) -> bool:

@@ -473,8 +473,10 @@ class Lines(_Section):
     contours, suggestive : bool
         Draw contours / suggestive contours (both off by default).
     mode : {"full", "interactive", "auto"}
-        Extraction mode: every line; only near the previous frame's lines (cheap while the
-        camera moves a little); or interactive while the camera moves and full when it rests.
+        Extraction mode: every line; only near the previous frame's lines (cheaper while the
+        camera moves a little on smooth shapes); or full when the camera rests and, while it
+        moves, interactive where its views cost clearly less than full ones (the window times
+        both: on real scans, whose lines lie near almost every face, they cost more).
     color : (r, g, b)
         Line colour.
     width : float

@@ -108,7 +108,7 @@ def test_a_line_result_arriving_after_the_view_closed_is_dropped(window, qtbot):
     window.view.close()
     assert window.view.render_window is None
     window.lines._on_built(extractor)  # as the queued signal delivers it
-    window.lines._on_viewed(extractor, drawn)
+    window.lines._on_viewed(extractor, drawn, ("full", 0.01))
     assert window.lines.current is drawn
 
 
@@ -248,8 +248,8 @@ def _drag_camera(window, qtbot, steps: int):
 
 
 def test_following_the_camera_with_lines_keeps_the_gui_thread_free(window, qtbot):
-    """While the camera moves, the only line work on the GUI thread is one interactive-mode
-    extraction per throttled refresh (the view-independent stage runs on a worker, the kernels
+    """While the camera moves, the only line work on the GUI thread is one extraction per
+    throttled refresh (the view-independent stage runs on a worker, the kernels
     were compiled at start-up): each takes under 100 ms of the thread's CPU. Stand-in: the
     embedded abdomen CT (a test may not load the 144 MB chest CT; BENCHMARKS.md times the
     per-view stage there). CPU time, not wall time, is asserted: on a shared machine the wall
@@ -273,10 +273,43 @@ def test_following_the_camera_with_lines_keeps_the_gui_thread_free(window, qtbot
 
     extractor.extract = timed
     _drag_camera(window, qtbot, 6)
-    moving = [cpu for cpu, mode in spent if mode == "interactive"]
+    moving = [cpu for cpu, _ in spent[:-1]]
     assert len(moving) >= 3, "the lines did not follow the moving camera"
     assert max(moving) < 0.1
     assert spent[-1][1] == "full" and spent[-1][0] < 0.1  # the still frame's full extraction
+
+
+@pytest.mark.parametrize("costs, expected", [
+    ({"interactive": 0.005, "full": 0.01}, ["interactive"] * 4),
+    ({"interactive": 0.02, "full": 0.01}, ["interactive", "full", "full", "full"]),
+])
+def test_auto_mode_drags_in_interactive_mode_only_while_it_costs_less(
+    window, qtbot, costs, expected
+):
+    """Mode "auto" times each view: after an interactive view dearer than the surface's full view
+    the drag goes on in full mode (on real scans interactive views cost more: BENCHMARKS.md).
+    The views' costs are stubbed so that the choice does not hang on the machine's noise."""
+    window.scene.focus.iso = 220.0
+    window.scene.lines.contours = True
+    qtbot.waitUntil(
+        lambda: window.lines.current is not None and not window.lines.busy, timeout=60_000
+    )
+    assert window.scene.lines.mode == "auto"
+    extractor = window.lines._extractor
+    modes, original = [], extractor.extract
+
+    def stubbed(*args, **kwargs):
+        out = original(*args, **kwargs)
+        modes.append(kwargs["mode"])
+        extractor.timings["view_dependent_s"] = costs[kwargs["mode"]]
+        return out
+
+    extractor.extract = stubbed
+    window.lines.view_seconds = {"full": costs["full"]}  # the still frame's, as drawn
+    _drag_camera(window, qtbot, 4)
+    assert len(modes) >= 3 and modes[-1] == "full"  # at rest: every line
+    moving = modes[:-1]
+    assert moving == expected[: len(moving)]
 
 
 def test_lines_of_a_large_surface_are_extracted_off_the_gui_thread(window, qtbot, monkeypatch):
