@@ -110,7 +110,98 @@ def _sphere_view(grid: str):
     _shell(scene)
     apply_style(scene, "Sobel")
     return volume, scene
-    return volume, scene
+
+
+#: focus_init.glsl's start of a ray near the kept depth
+_NEAR_START = "      fc_startNearDepth(fc_k);\n"
+#: the same with the start moved where the final pass's depth would not have put it: on even
+#: columns 8 steps further (inside the sphere, behind its surface), on odd columns to two steps
+#: before the box's exit (behind the sphere: the ray meets nothing there)
+_MOVED_START = """      float fc_moved = fc_k + 8.0;
+      if (mod(floor(gl_FragCoord.x), 2.0) == 1.0)
+      {
+        fc_moved = fc_k + 1000.0;
+        while (fc_moved > fc_k && fc_outsideBox(g_dataPos + fc_moved * g_dirStep))
+        {
+          fc_moved -= 1.0;
+        }
+        fc_moved -= 2.0;
+      }
+      fc_startNearDepth(fc_moved);
+"""
+
+
+@pytest.mark.parametrize("grid", ["cubic", "mirrored oblique"])
+def test_the_focus_diffuse_pass_finds_the_hits_whatever_depth_it_starts_from(grid, monkeypatch):
+    """The near start's two safeguards, for a depth the final pass did not write (it can
+    differ along the silhouette): a start whose sample before lies inside the focus marches
+    from the box's entry instead, and a start that meets no focus marches again from the entry.
+    With every start moved (inside the sphere, or behind it), the pass still finds the final
+    pass's hits, with the on-request layer's colours."""
+    volume, scene = _sphere_view(grid)
+    _replacing(monkeypatch, _NEAR_START, _MOVED_START)
+    layers = _diffuse_layers(volume, scene)
+    mask = layers["final_mask"]
+    assert mask.mean() > 0.02
+    assert np.array_equal(layers["diffuse_mask"], mask)
+    rgb = np.abs(layers["diffuse"][..., :3].astype(int) - layers["reference"][..., :3])
+    assert rgb.max() <= 1, rgb.max()
+
+
+#: the start moved 4 steps past the first sample inside the focus (inside a hollow sphere's
+#: 8 mm wall where the ray crosses its cavity) and the ray's end far behind: as if the depth
+#: sampled were deeper than the front hit
+_START_INSIDE = """      float fc_inside = fc_k;
+      while (fc_inside < fc_k + 400.0 && !fc_outsideBox(g_dataPos + fc_inside * g_dirStep)
+             && fc_value(g_dataPos + fc_inside * g_dirStep) < fc_isoN)
+      {
+        fc_inside += 1.0;
+      }
+      g_terminatePointMax += 1000.0;
+      g_terminatePos += 1000.0 * g_dirStep;
+      fc_startNearDepth(fc_inside + 4.0);
+"""
+
+
+@pytest.mark.parametrize("grid", ["cubic", "mirrored oblique"])
+def test_a_start_inside_the_focus_marches_from_the_entry(grid, monkeypatch):
+    """The near start's guard: where the sample before the start is not below the isovalue the
+    depth sampled is not the final pass's, and the ray marches from the box's entry. A ray
+    started inside a hollow sphere's front wall would otherwise take its start for a hit (a
+    cap, shaded with the box's normal). With every start moved inside the wall, the pass
+    still finds the final pass's hits, with the on-request layer's colours."""
+    from orientation_grids import OBLIQUE
+
+    from fcvr_vtk import Volume
+
+    solid = sphere_distance(48, 16.0)
+    wall = np.minimum(solid.array, 8.0 - solid.array)
+    direction = np.eye(3) if grid == "cubic" else OBLIQUE["mirrored, 15 about (1, -2, 3)"]
+    volume = Volume(wall, solid.spacing, solid.origin, direction)
+    scene = sphere_scene(step=0.5)
+    scene.camera.elevation, scene.camera.azimuth = 25.0, 35.0
+    apply_style(scene, "Sobel")
+    _replacing(monkeypatch, _NEAR_START, _START_INSIDE)
+    layers = _diffuse_layers(volume, scene)
+    mask = layers["final_mask"]
+    assert mask.mean() > 0.02
+    assert np.array_equal(layers["diffuse_mask"], mask)
+    rgb = np.abs(layers["diffuse"][..., :3].astype(int) - layers["reference"][..., :3])
+    assert rgb.max() <= 1, rgb.max()
+
+
+def _replacing(monkeypatch, line: str, text: str) -> None:
+    """The shader with ``line`` of focus_init.glsl replaced by ``text``."""
+    real = sa._read
+
+    def read(name: str) -> str:
+        source = real(name)
+        if name == "focus_init.glsl":
+            assert source.count(line) == 1
+            source = source.replace(line, text)
+        return source
+
+    monkeypatch.setattr(sa, "_read", read)
 
 
 #: the focus-diffuse pass's early end of a ray that met no focus (focus_init.glsl)
