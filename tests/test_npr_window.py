@@ -85,11 +85,18 @@ def test_the_focus_diffuse_pass_over_the_final_depth_finds_the_same_hits(grid):
     volume, scene = _sphere_view(grid)
     layers = _diffuse_layers(volume, scene)
     mask = layers["final_mask"]
-    assert 0.02 < mask.mean() < 0.9
+    assert mask.mean() < 0.9
     assert (layers["final"][..., 3][mask] == 255).mean() > 0.1  # hidden focus too
-    assert np.array_equal(layers["diffuse_mask"], mask)
     assert np.all(layers["diffuse"][mask, 3] > 0) and np.all(layers["diffuse"][~mask] == 0)
-    # the on-request layer (its alpha holds no light fraction): the same diffuse colours
+    _assert_the_final_hits(layers)
+
+
+def _assert_the_final_hits(layers) -> None:
+    """The focus-diffuse pass's mask is the final pass's (a real share of the image), and its
+    colours are the on-request layer's (whose alpha holds no light fraction)."""
+    mask = layers["final_mask"]
+    assert mask.mean() > 0.02
+    assert np.array_equal(layers["diffuse_mask"], mask)
     rgb = np.abs(layers["diffuse"][..., :3].astype(int) - layers["reference"][..., :3])
     assert rgb.max() <= 1, rgb.max()
 
@@ -114,38 +121,26 @@ def _sphere_view(grid: str):
 
 #: focus_init.glsl's start of a ray near the kept depth
 _NEAR_START = "      fc_startNearDepth(fc_k);\n"
-#: the same with the start moved where the final pass's depth would not have put it: on even
-#: columns 8 steps further (inside the sphere, behind its surface), on odd columns to two steps
-#: before the box's exit (behind the sphere: the ray meets nothing there)
-_MOVED_START = """      float fc_moved = fc_k + 8.0;
-      if (mod(floor(gl_FragCoord.x), 2.0) == 1.0)
+#: the same with the start moved to two steps before the box's exit, behind the sphere: the ray
+#: meets nothing there
+_START_BEHIND = """      float fc_moved = fc_k + 1000.0;
+      while (fc_moved > fc_k && fc_outsideBox(g_dataPos + fc_moved * g_dirStep))
       {
-        fc_moved = fc_k + 1000.0;
-        while (fc_moved > fc_k && fc_outsideBox(g_dataPos + fc_moved * g_dirStep))
-        {
-          fc_moved -= 1.0;
-        }
-        fc_moved -= 2.0;
+        fc_moved -= 1.0;
       }
-      fc_startNearDepth(fc_moved);
+      fc_startNearDepth(fc_moved - 2.0);
 """
 
 
 @pytest.mark.parametrize("grid", ["cubic", "mirrored oblique"])
 def test_the_focus_diffuse_pass_finds_the_hits_whatever_depth_it_starts_from(grid, monkeypatch):
-    """The near start's two safeguards, for a depth the final pass did not write (it can
-    differ along the silhouette): a start whose sample before lies inside the focus marches
-    from the box's entry instead, and a start that meets no focus marches again from the entry.
-    With every start moved (inside the sphere, or behind it), the pass still finds the final
-    pass's hits, with the on-request layer's colours."""
+    """The near start's second safeguard, for a depth the final pass did not write (it can
+    differ along the silhouette): a ray started near that depth that meets no focus marches
+    again from the box's entry. With every start moved behind the sphere, the pass still finds
+    the final pass's hits, with the on-request layer's colours."""
     volume, scene = _sphere_view(grid)
-    _replacing(monkeypatch, _NEAR_START, _MOVED_START)
-    layers = _diffuse_layers(volume, scene)
-    mask = layers["final_mask"]
-    assert mask.mean() > 0.02
-    assert np.array_equal(layers["diffuse_mask"], mask)
-    rgb = np.abs(layers["diffuse"][..., :3].astype(int) - layers["reference"][..., :3])
-    assert rgb.max() <= 1, rgb.max()
+    _replacing(monkeypatch, _NEAR_START, _START_BEHIND)
+    _assert_the_final_hits(_diffuse_layers(volume, scene))
 
 
 #: the start moved 4 steps past the first sample inside the focus (inside a hollow sphere's
@@ -182,12 +177,7 @@ def test_a_start_inside_the_focus_marches_from_the_entry(grid, monkeypatch):
     scene.camera.elevation, scene.camera.azimuth = 25.0, 35.0
     apply_style(scene, "Sobel")
     _replacing(monkeypatch, _NEAR_START, _START_INSIDE)
-    layers = _diffuse_layers(volume, scene)
-    mask = layers["final_mask"]
-    assert mask.mean() > 0.02
-    assert np.array_equal(layers["diffuse_mask"], mask)
-    rgb = np.abs(layers["diffuse"][..., :3].astype(int) - layers["reference"][..., :3])
-    assert rgb.max() <= 1, rgb.max()
+    _assert_the_final_hits(_diffuse_layers(volume, scene))
 
 
 def _replacing(monkeypatch, line: str, text: str) -> None:
