@@ -522,7 +522,8 @@ def _guided_shares(weight: int, threads: int) -> list[float]:
     Equal runs, one a thread, finish together only when every thread runs at full speed. When
     another tenant of the host takes part of one CPU, the thread on it ends its run late and
     the others wait for it, since every later step needs all the segments (a 2-thread timeline
-    on the chest CT: 15 ms idle of a 75 ms view). With the small last rounds the slowed thread
+    on the chest CT, with a process taking 40 % of one CPU: a thread idle 15 ms of a 74 ms
+    view; docs/lines.md). With the small last rounds the slowed thread
     takes fewer runs. Chest CT, 2 threads, 48 views each, the two splits interleaved: on a quiet
     machine 49.8 against 49.5 ms median (noise); with a process pinned to one CPU taking 40 % of
     it, 65.8 against 70.0 ms median, 56.2 against 59.9 best."""
