@@ -30,10 +30,11 @@ those faces' vertices; a camera move of a few degrees shifts lines by less than 
 little is missed (BENCHMARKS.md measures how little). The first call, or a call after one that
 found no lines, searches everything. It saves only the search: the crossing points, their
 filters and the chaining cost what the lines drawn cost, in either mode, and the seeded search
-costs time of its own. On smooth shapes, whose lines are sparse, a view costs up to a tenth less
-than in full mode; on real scans, whose lines lie within a few cells of almost every face and
-whose line-proportional work is most of a view, it costs more (1.04–1.43× a full view on every
-shared scan, BENCHMARKS.md), and the window's "auto" mode then drags in full mode.
+costs time of its own. On smooth shapes, whose lines are sparse, a view costs up to an eighth
+less than in full mode; on real scans, whose lines lie within a few cells of almost every face
+and whose line-proportional work is most of a view, it costs more (BENCHMARKS.md; in three runs
+1.03–1.43× a full view on the shared scans, with one 0.94×), and the window's "auto" mode then
+drags in full mode.
 """
 
 from __future__ import annotations
