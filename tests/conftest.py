@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -22,6 +23,24 @@ def line_kernels_compiled() -> None:
     from fcvr_vtk.lines.warmup import warm_up
 
     warm_up()
+
+
+#: the worker threads on which a window compiles numba kernels (app/window.py,
+#: app/line_follow.py)
+COMPILE_THREADS = ("npr-warm-up", "fcvr-line-kernels")
+
+
+@pytest.fixture(autouse=True)
+def background_compiles_finished():
+    """After each test, wait for the compiles a window started on its worker threads. numba
+    compiles under ``warnings.catch_warnings``, which swaps the process's warning handlers; a
+    compile running on into a later test swaps out that test's ``pytest.warns`` recorder (seen
+    as "DID NOT WARN" in tests/test_io_grid.py, the image filters compiling from an empty cache
+    behind it)."""
+    yield
+    for thread in threading.enumerate():
+        if thread.name in COMPILE_THREADS:
+            thread.join(timeout=600)
 
 
 @pytest.fixture(scope="session", autouse=True)
