@@ -7,7 +7,7 @@ where it pays: its views are timed against the full ones of the same surface, an
 more than :data:`INTERACTIVE_GAIN` of a full view the drag draws full-mode lines, which miss
 nothing. On real scans lines lie near almost every face and interactive views cost more than
 full ones (BENCHMARKS.md, "Interactive against full mode", the seeded search itself included:
-in three runs 1.03–1.43× on the shared scans, with one 0.94×); on smooth shapes they cost up to
+in five runs 1.03–1.43× on the shared scans, with one 0.94×); on smooth shapes they cost up to
 an eighth less. ``scene.lines.mode`` can pin either mode.
 
 A scene change that moves the lines (isovalue, camera, kinds) is followed before the renderer

@@ -32,7 +32,7 @@ found no lines, searches everything. It saves only the search: the crossing poin
 filters and the chaining cost what the lines drawn cost, in either mode, and the seeded search
 costs time of its own. On smooth shapes, whose lines are sparse, a view costs up to an eighth
 less than in full mode; on real scans, whose lines lie within a few cells of almost every face
-and whose line-proportional work is most of a view, it costs more (BENCHMARKS.md; in three runs
+and whose line-proportional work is most of a view, it costs more (BENCHMARKS.md; in five runs
 1.03–1.43× a full view on the shared scans, with one 0.94×), and the window's "auto" mode then
 drags in full mode.
 """
