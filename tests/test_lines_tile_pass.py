@@ -142,9 +142,9 @@ def test_the_tile_runs_cover_the_visited_tiles_once_largest_share_first(threads,
     guided shares' weights: every tile once, in order, the rooms adding up to the totals, each
     run's weight its share's to within a tile, and no run below a packet when split."""
     rng = np.random.default_rng(7)
-    tile_weight = rng.integers(1, 2 * max(1, weight // 20_000), 20_000)
-    tile_weight = tile_weight * weight // tile_weight.sum() + 1
-    faces, candidates = rng.integers(0, 40, (2, len(tile_weight)))
+    n = min(20_000, weight)
+    tile_weight = rng.integers(1, 2 * (weight // n), n, endpoint=True)  # about ``weight`` in all
+    faces, candidates = rng.integers(0, 40, (2, n))
     sums = np.cumsum(np.column_stack([tile_weight, faces, candidates]), axis=0)
     ids = np.sort(rng.choice(10**6, len(tile_weight), replace=False))
     shares = extract_module._guided_shares(int(sums[-1, 0]), threads)
@@ -152,6 +152,8 @@ def test_the_tile_runs_cover_the_visited_tiles_once_largest_share_first(threads,
     assert len(shares) % threads == 0 or len(shares) < threads
     if weight >= 10**7 and threads > 1:
         assert len(shares) == 3 * threads
+    if weight < extract_module.VIEW_PACKET:  # too light to hand a second thread
+        assert shares == [1.0]
     if len(shares) > 1:
         assert min(shares) * sums[-1, 0] >= extract_module.VIEW_PACKET
     parts, room = extract_module._split_ids(ids, sums, threads)

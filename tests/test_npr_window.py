@@ -133,7 +133,7 @@ _START_BEHIND = """      float fc_moved = fc_k + 1000.0;
 
 
 @pytest.mark.parametrize("grid", ["cubic", "mirrored oblique"])
-def test_the_focus_diffuse_pass_finds_the_hits_whatever_depth_it_starts_from(grid, monkeypatch):
+def test_a_start_that_meets_no_focus_marches_again_from_the_entry(grid, monkeypatch):
     """The near start's second safeguard, for a depth the final pass did not write (it can
     differ along the silhouette): a ray started near that depth that meets no focus marches
     again from the box's entry. With every start moved behind the sphere, the pass still finds
@@ -202,18 +202,9 @@ _MAGENTA = (255, 0, 255, 255)
 def _marking(monkeypatch, line: str, condition: str = "true") -> None:
     """The shader with the rays that pass ``line`` of focus_init.glsl (and ``condition`` after
     it) ended there and drawn opaque magenta (depth 0) instead."""
-    real = sa._read
     mark = (f"      if ({condition}) {{ fc_nearStart = false; g_exit = true; fc_seeking = false;\n"
             "        fc_focusDepth = 0.0; g_fragColor = vec4(1.0, 0.0, 1.0, 1.0); }\n")
-
-    def read(name: str) -> str:
-        text = real(name)
-        if name == "focus_init.glsl":
-            assert text.count(line) == 1
-            text = text.replace(line, line + mark)
-        return text
-
-    monkeypatch.setattr(sa, "_read", read)
+    _replacing(monkeypatch, line, line + mark)
 
 
 @pytest.mark.parametrize("grid", ["cubic", "non-cubic"])
