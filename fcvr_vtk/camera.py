@@ -120,10 +120,18 @@ class ViewGeometry:
         return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b of two 3-vectors, the products np.cross takes, without its array handling (five
+    of its calls were 0.3 ms of every view's line extraction, on its serial path)."""
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
+
+
 def _rotate(v: np.ndarray, axis: np.ndarray, degrees: float) -> np.ndarray:
     """Rodrigues rotation of ``v`` about the unit ``axis``."""
     t = math.radians(degrees)
-    return v * math.cos(t) + np.cross(axis, v) * math.sin(t) + axis * (axis @ v) * (1 - math.cos(t))
+    return v * math.cos(t) + _cross(axis, v) * math.sin(t) + axis * (axis @ v) * (1 - math.cos(t))
 
 
 def view_geometry(camera: Camera, center: np.ndarray, radius: float) -> ViewGeometry:
@@ -133,7 +141,7 @@ def view_geometry(camera: Camera, center: np.ndarray, radius: float) -> ViewGeom
     toward_eye = np.array([0.0, -1.0, 0.0])  # anterior
     up = np.array([0.0, 0.0, 1.0])  # superior
     toward_eye = _rotate(toward_eye, up, camera.azimuth)
-    right = np.cross(up, toward_eye)  # image right: the patient's left in the default view
+    right = _cross(up, toward_eye)  # image right: the patient's left in the default view
     right /= np.linalg.norm(right)
     toward_eye = _rotate(toward_eye, right, -camera.elevation)
     up = _rotate(up, right, -camera.elevation)

@@ -91,3 +91,42 @@ def test_polylines_are_the_reference_chains_in_order(paths, cycles, junctions):
 def test_no_segments_no_polylines():
     offsets, conn = chain.polylines(np.zeros(0, np.int32), np.zeros(0, np.int32), 0)
     assert offsets.tolist() == [0] and len(conn) == 0
+
+
+def test_polylines_write_into_the_start_of_given_arrays():
+    rng = np.random.default_rng(5)
+    start, end, n_nodes = _segments(rng, 30, 20, 5)
+    offsets, conn = chain.polylines(start, end, n_nodes)
+    room = np.full(len(start) + 9, -5, np.int64), np.full(2 * len(start) + 9, -5, np.int64)
+    got = chain.polylines(start, end, n_nodes, out=room)
+    assert all(np.shares_memory(g, r) and g.base is r for g, r in zip(got, room))
+    assert np.array_equal(got[0], offsets) and np.array_equal(got[1], conn)
+
+
+def test_drop_short_keeps_the_long_polylines_renumbered_and_appends_after_an_output():
+    """Against a plain reference: polylines at least min_length long, their points renumbered
+    in order of first use; appended after an output's ``first`` = (points, connectivity
+    entries), node numbers and offsets are shifted by those."""
+    rng = np.random.default_rng(11)
+    start, end, n_nodes = _segments(rng, 40, 30, 0)
+    offsets, conn = chain.polylines(start, end, n_nodes)
+    points = rng.normal(size=(n_nodes, 3)).astype(np.float32)
+    strength = rng.normal(size=n_nodes).astype(np.float32)
+    lengths = [np.linalg.norm(np.diff(points[conn[a:b]].astype(float), axis=0), axis=1).sum()
+               for a, b in zip(offsets[:-1], offsets[1:])]
+    min_length = float(np.median(lengths))
+    kept = [conn[a:b] for a, b, n in zip(offsets[:-1], offsets[1:], lengths) if n >= min_length]
+    order = list(dict.fromkeys(int(p) for line in kept for p in line))
+    local = {p: i for i, p in enumerate(order)}
+    for first in ((0, 0), (17, 40)):
+        room = (np.zeros(len(offsets) + 3, np.int64), np.zeros(len(conn) + 3, np.int64),
+                np.zeros((n_nodes + 3, 3), np.float32), np.zeros(n_nodes + 3, np.float32))
+        new_offsets, new_conn, new_points, new_strength = chain.drop_short(
+            offsets, conn, points, strength, min_length, room, first
+        )
+        assert 0 < len(new_offsets) - 1 < len(offsets) - 1
+        assert np.array_equal(new_points, points[order])
+        assert np.array_equal(new_strength, strength[order])
+        assert new_conn.tolist() == [first[0] + local[int(p)] for line in kept for p in line]
+        sizes = np.cumsum([0] + [len(line) for line in kept])
+        assert new_offsets.tolist() == (first[1] + sizes).tolist()

@@ -17,6 +17,7 @@ from fcvr_vtk import Volume
 from fcvr_vtk.camera import Camera
 from fcvr_vtk.lines import KINDS, LineExtractor, crossings
 from fcvr_vtk.lines import extract as extract_module
+from fcvr_vtk.lines import view as view_module
 from fcvr_vtk.lines.extract import FRONT_SLACK, MIN_ANGLE_DEG
 from fcvr_vtk.lines.view import eye_of
 
@@ -99,6 +100,7 @@ def _expected(surface, eye):
 
 @pytest.mark.parametrize("kinds", [KINDS, ("contours",)])
 def test_every_face_with_a_sign_change_carries_its_segment(extractor, kinds, monkeypatch):
+    monkeypatch.setattr(view_module, "CULL_RUN", 16)  # the cull on runs of blocks, as at scale
     found = []
     original = crossings.tile_segments
 
@@ -173,3 +175,60 @@ def test_two_threads_split_a_big_tile_pass_in_three_rounds():
     # a round too small for a packet stays in the first
     weight = 12 * extract_module.VIEW_PACKET
     assert extract_module._guided_shares(weight, 2) == pytest.approx([0.4, 0.4, 0.1, 0.1])
+
+
+def _polylines(lines) -> tuple[np.ndarray, ...]:
+    """(points, strength, offsets, connectivity, kind) of a lines PolyData."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    cells = lines.GetLines()
+    return (np.asarray(lines.points).reshape(-1, 3), np.asarray(lines.point_data["strength"]),
+            vtk_to_numpy(cells.GetOffsetsArray()), vtk_to_numpy(cells.GetConnectivityArray()),
+            np.asarray(lines.cell_data["kind"]))
+
+
+@pytest.mark.parametrize("threads", [2, 1])
+def test_both_kinds_are_each_kind_alone_contours_first(extractor, threads):
+    """The steps write the lines into one output in place (extract._Output), the suggestive
+    contours after the contours: their point numbers follow the contours' points and their
+    offsets the contours' connectivity."""
+    follow = extractor.clone()
+    for camera in _cameras(extractor):
+        both = _polylines(follow.extract(camera, threads=threads))
+        points, strength, offsets, conn, kind = _polylines(
+            follow.extract(camera, "contours", threads=threads)
+        )
+        s_points, s_strength, s_offsets, s_conn, s_kind = _polylines(
+            follow.extract(camera, "suggestive", threads=threads)
+        )
+        assert len(conn) > 100 and (len(s_conn) > 100 or not _saddles(follow))
+        assert set(kind) == {0} and set(s_kind) <= {1}
+        def joined(a, b):  # (no suggestive contours: their empty arrays have no dtype to keep)
+            return np.concatenate([a, b]) if len(b) else a
+
+        expected = (
+            joined(points, s_points), joined(strength, s_strength),
+            joined(offsets, s_offsets[1:] + len(conn)), joined(conn, s_conn + len(points)),
+            joined(kind, s_kind),
+        )
+        for got, want in zip(both, expected):
+            assert got.dtype == want.dtype and np.array_equal(got, want)
+
+
+@pytest.mark.parametrize("threads", [2, 3])
+def test_the_cull_on_runs_of_blocks_is_the_cull_of_all_of_them(extractor, threads, monkeypatch):
+    """Runs of whole blocks, in order, covering every block, of about equal tiles; the cull on
+    them gives what one run gives (each view after another view's: a run left out would keep
+    the other view's answers)."""
+    surface = extractor.surface
+    monkeypatch.setattr(view_module, "CULL_RUN", 16)
+    runs = view_module._block_runs(surface, threads)
+    assert len(runs) == threads and runs[0][0] == 0 and runs[-1][1] == surface.n_blocks
+    assert all(a[1] == b[0] for a, b in zip(runs[:-1], runs[1:]))
+    tiles = [int(surface.tile_block_start[b] - surface.tile_block_start[a]) for a, b in runs]
+    assert max(tiles) - min(tiles) <= 2 * np.diff(surface.tile_block_start).max()
+    eyes = [extract_module._view(eye_of(c, extractor.volume)) for c in _cameras(extractor)]
+    whole = [view_module.cluster_visibility(surface, e, sp) for e, sp in eyes]
+    for (e, sp), expected in zip(eyes * 2, whole * 2):
+        got = view_module.cluster_visibility(surface, e, sp, threads)
+        assert all(np.array_equal(g, x) for g, x in zip(got, expected))

@@ -21,7 +21,7 @@ __all__ = ["polylines", "drop_short"]
 
 
 @kernel
-def _chain(start, end, n_nodes, work, marks, links):
+def _chain(start, end, n_nodes, work, marks, links, offsets, conn):
     m = len(start)
     from_node = work[:n_nodes]
     to_node = work[n_nodes : 2 * n_nodes]
@@ -66,8 +66,6 @@ def _chain(start, end, n_nodes, work, marks, links):
     # the two runs, each ordered by first segment, merged: every segment is visited once, not
     # once to find the cycles and again to write the polylines in order (4.1 -> 3.1 ms for the
     # chest CT's contours)
-    offsets = np.empty(c + 1, np.int64)
-    conn = np.empty(n, np.int64)
     p, q, o = 0, paths, 0
     for k in range(c):
         path = p < paths and (q == c or firsts[p] < firsts[q])
@@ -79,7 +77,7 @@ def _chain(start, end, n_nodes, work, marks, links):
         p += path
         q += not path
     offsets[c] = o
-    return offsets, conn
+    return c, o
 
 
 def polylines(
@@ -89,24 +87,33 @@ def polylines(
     work: np.ndarray | None = None,
     marks: np.ndarray | None = None,
     links: np.ndarray | None = None,
+    out: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Chain segments ``start[i] → end[i]`` (node numbers) into polylines: VTK
     ``(offsets, connectivity)``. Polyline c is ``connectivity[offsets[c]:offsets[c + 1]]``; a
     closed loop repeats its first node at its end. ``work`` (int32, 2 · n_nodes + m for m
     segments), ``marks`` (bool, 2 m) and ``links`` (int64, 4 m + 1) are scratch, allocated
     when not given: a caller that chains every view passes the same ones (fresh pages cost
-    more than the chaining's reads of them)."""
+    more than the chaining's reads of them). The result is written into the starts of ``out``
+    (int64 offsets and connectivity with room for m + 1 and 2 m; allocated when not given) and
+    returned as views of them."""
     m = len(start)
+    if out is None:
+        out = np.empty(m + 1, np.int64), np.empty(2 * m, np.int64)
+    offsets, conn = out
     if m == 0:
-        return np.zeros(1, np.int64), np.zeros(0, np.int64)
+        offsets[0] = 0
+        return offsets[:1], conn[:0]
     if work is None or marks is None or links is None:
         work, marks = np.empty(2 * n_nodes + m, np.int32), np.empty(2 * m, np.bool_)
         links = np.empty(4 * m + 1, np.int64)
-    return _chain(start, end, n_nodes, work, marks, links)
+    c, n = _chain(start, end, n_nodes, work, marks, links, offsets, conn)
+    return offsets[: c + 1], conn[:n]
 
 
 @kernel
-def _drop_short(offsets, conn, points, strength, min_length):
+def _drop_short(offsets, conn, points, strength, min_length, new_offsets, new_conn, out_points,
+                out_strength, first_point, first_conn):
     n_lines = len(offsets) - 1
     keep = np.zeros(n_lines, np.bool_)
     conn = conn.view(np.uint64)  # node numbers: no negative-index wraparound (fcvr_vtk.jit)
@@ -120,9 +127,8 @@ def _drop_short(offsets, conn, points, strength, min_length):
             length += math.sqrt(d)
         keep[c] = length >= min_length
     local = np.full(len(points), -1, np.int32)
-    new_offsets = np.zeros(n_lines + 1, np.int64)
-    new_conn = np.empty(len(conn), np.int64)
     old = np.empty(len(points), np.uint32)
+    new_offsets[0] = first_conn
     lines = n = used = 0
     for c in range(n_lines):
         if not keep[c]:
@@ -133,21 +139,36 @@ def _drop_short(offsets, conn, points, strength, min_length):
                 local[p] = used
                 old[used] = p
                 used += 1
-            new_conn[n] = local[p]
+            new_conn[n] = first_point + local[p]
             n += 1
         lines += 1
-        new_offsets[lines] = n
-    out_points = np.empty((used, 3), points.dtype)
-    out_strength = np.empty(used, strength.dtype)
+        new_offsets[lines] = first_conn + n
     for k in range(used):  # element by element: a row assignment costs more than it copies
         for c in range(3):
             out_points[k, c] = points[old[k], c]
         out_strength[k] = strength[old[k]]
-    return new_offsets[: lines + 1].copy(), new_conn[:n].copy(), out_points, out_strength
+    return lines, n, used
 
 
-def drop_short(offsets, conn, points, strength, min_length: float):
+def drop_short(
+    offsets: np.ndarray,
+    conn: np.ndarray,
+    points: np.ndarray,
+    strength: np.ndarray,
+    min_length: float,
+    out: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None,
+    first: tuple[int, int] = (0, 0),
+):
     """The polylines at least ``min_length`` (mm) long, with only the points they use
     (renumbered in order of use, also when ``min_length`` is 0): ``(offsets, connectivity,
-    points, strength)``."""
-    return _drop_short(offsets, conn, points, strength, float(min_length))
+    points, strength)``, written into the starts of ``out`` (arrays of those four with room
+    for the input's; allocated when not given) and returned as views of them. ``first`` =
+    (point, connectivity entry) of an output the result is appended to: its node numbers
+    start at the one, its offsets at the other."""
+    if out is None:
+        out = (np.empty(len(offsets), np.int64), np.empty(len(conn), np.int64),
+               np.empty_like(points), np.empty_like(strength))
+    new_offsets, new_conn, out_points, out_strength = out
+    lines, n, used = _drop_short(offsets, conn, points, strength, float(min_length), *out,
+                                 *first)
+    return new_offsets[: lines + 1], new_conn[:n], out_points[:used], out_strength[:used]

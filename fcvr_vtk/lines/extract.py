@@ -193,18 +193,18 @@ class LineExtractor:
         if not (math.isfinite(min_length) and min_length >= 0):
             raise FcvrError(f"min_length must be a length ≥ 0 (mm), got {min_length}")
         surface = self.surface
-        # the view's whole cost as a caller waits for it, output included (its PolyData, ~2 ms
+        # the view's whole cost as a caller waits for it, output included (its PolyData, 0.7 ms
         # on the chest CT, serial, is a part of every view the window draws)
         t0 = time.perf_counter()
         eye = eye_of(camera, self.volume)
         threads = self.threads if threads is None else resolve_threads(threads)
-        parts: dict[str, tuple] = {}
+        output = None
         if len(surface.faces):
-            selected = self._select(surface, eye, kinds, mode)
-            parts = self._lines(
+            selected = self._select(surface, eye, kinds, mode, threads)
+            output = self._lines(
                 surface, eye, selected, threads, min_angle_deg, min_strength, min_length
             )
-        lines = _polydata(parts)
+        lines = _polydata(output)
         self.timings["view_dependent_s"] = time.perf_counter() - t0
         return lines
 
@@ -218,15 +218,15 @@ class LineExtractor:
         min_angle_deg: float,
         min_strength: float,
         min_length: float = 0.0,
-    ) -> dict[str, tuple]:
-        """(points, strength, (offsets, connectivity)) of each kind's lines on the ``selected``
-        tiles, in compiled packets: segments on runs of tiles, then per kind the crossed edges
-        numbered, values at runs of their crossing points and the chaining; the faces carrying
-        lines seed interactive mode. The packets are the tasks of one :class:`.parallel.Graph`,
-        so that a thread done early starts the next step of either kind instead of waiting at a
-        barrier for the other (a contour's chaining needs only its node numbers, so it runs
-        beside the suggestive contours' node values or their chaining). The arrays may be the
-        scratch's work arrays, valid until the next view (:func:`_polydata` copies them)."""
+    ) -> _Output:
+        """The lines of each kind on the ``selected`` tiles, in compiled packets: segments on
+        runs of tiles, then per kind the crossed edges numbered, values at runs of their
+        crossing points and the chaining; the faces carrying lines seed interactive mode. The
+        packets are the tasks of one :class:`.parallel.Graph`, so that a thread done early
+        starts the next step of either kind instead of waiting at a barrier for the other (a
+        contour's chaining needs only its node numbers, so it runs beside the suggestive
+        contours' node values or their chaining). Each kind's steps write their results into
+        the view's :class:`_Output` in place."""
         view = _view(eye)
         if self._scratch is None:
             self._scratch = _Scratch(surface)
@@ -269,7 +269,9 @@ class LineExtractor:
                 near_min, with_radial, scratch.flags, scratch.facing, scratch.kr, *c, *s,
             )
 
-        nodes, values, chains = {}, {}, {}
+        nodes, values, seeds = {}, {}, {}
+        kinds = [kind for kind in KINDS if kind in selected]
+        output: list[_Output] = []  # made by the first kind's numbering
 
         def numbered(kind):
             # the parts' runs moved up behind one another, in place: (start, end, face, gradient)
@@ -295,11 +297,19 @@ class LineExtractor:
             else:
                 ends = (_NONE, _NONE)
             nodes[kind] = node_edge, first, last, *ends, face, gradient
-            values[kind] = (
-                scratch.buffer(f"points {kind}", count, np.float32, 3),
-                scratch.buffer(f"strength {kind}", count, np.float32),
-                scratch.buffer("ok", count, np.bool_) if kind == "suggestive" else None,
-            )
+            if kind == kinds[0]:  # its nodes are the output's first points
+                # a later kind's m segments have at most 2 m nodes
+                later = sum(c[KINDS.index(k)] for c in counts for k in kinds[1:])
+                segments = sum(c[KINDS.index(k)] for c in counts for k in kinds)
+                output.append(_Output(count + 2 * later, segments))
+            if kind == "contours":
+                values[kind] = output[0].points[:count], output[0].strength[:count], None
+            else:  # renumbered into the output when chained
+                values[kind] = (
+                    scratch.buffer(f"points {kind}", count, np.float32, 3),
+                    scratch.buffer(f"strength {kind}", count, np.float32),
+                    scratch.buffer("ok", count, np.bool_),
+                )
 
         node_values = self._node_values(
             surface, eye, selected, nodes, values, min_angle_deg, min_strength, visited
@@ -308,29 +318,38 @@ class LineExtractor:
         def polylines(kind):
             _, start, end, _, _, face, _ = nodes[kind]
             points, strength, ok = values[kind]
+            out = output[0]
             if ok is not None:  # suggestive: both ends must pass the thresholds
                 m = len(start)
-                out = [scratch.buffer(f"kept {n}", m, np.int32) for n in ("start", "end")]
-                out.append(np.empty(m, face.dtype))  # the next view's seeds: not scratch
-                count = crossings.kept(ok, start, end, face, *out)
-                start, end, face = (b[:count] for b in out)
+                kept = [scratch.buffer(f"kept {n}", m, np.int32) for n in ("start", "end")]
+                kept.append(np.empty(m, face.dtype))  # the next view's seeds: not scratch
+                count = crossings.kept(ok, start, end, face, *kept)
+                start, end, face = (b[:count] for b in kept)
             m, n = len(start), len(points)
-            lines = chain.polylines(
+            p0, l0, c0 = out.end
+            # contours straight into the output; suggestive ones (after them) filtered into it
+            lines = out.offsets[l0:], out.conn[c0:]
+            if ok is not None:
+                lines = (scratch.buffer("chain offsets", m + 1, np.int64),
+                         scratch.buffer("chain connectivity", 2 * m, np.int64))
+            offsets, conn = chain.polylines(
                 start, end, n, scratch.buffer(f"chain {kind}", 2 * n + m, np.int32),
                 scratch.buffer(f"marks {kind}", 2 * m, np.bool_),
-                scratch.buffer(f"links {kind}", 4 * m + 1, np.int64),
+                scratch.buffer(f"links {kind}", 4 * m + 1, np.int64), lines,
             )
             if ok is not None:
-                offsets, conn, points, strength = chain.drop_short(
-                    *lines, points, strength, min_length
+                into = out.offsets[l0:], out.conn[c0:], out.points[p0:], out.strength[p0:]
+                offsets, conn, points, _ = chain.drop_short(
+                    offsets, conn, points, strength, min_length, into, (p0, c0)
                 )
-                lines = (offsets, conn)
-            chains[kind] = (points, strength, lines), face
+            out.end = p0 + len(points), l0 + len(offsets) - 1, c0 + len(conn)
+            out.lines[kind] = len(offsets) - 1
+            seeds[kind] = face
 
         # ranks: the suggestive contours' chain of steps is the longest, so its steps go first
         graph = Graph()
         segmented = [graph.add(lambda i=i: segments(i), rank=6) for i in range(len(parts))]
-        kinds = list(selected)
+        chained = []
         for kind, kind_room in zip(KINDS, (total_c, total_s)):
             if kind not in kinds:
                 continue
@@ -344,17 +363,17 @@ class LineExtractor:
                 for j in range(shares)
             ]
             # a contour's chaining needs only its node numbers; suggestive ones are kept by
-            # their nodes' tests
-            graph.add(lambda k=kind: polylines(k), [done, *valued] if suggestive else [done],
-                      rank=2 if suggestive else 1)
+            # their nodes' tests, and follow the contours in the output (made by the first
+            # kind's numbering)
+            after = [done, *valued, *chained] if suggestive else [done]
+            chained.append(graph.add(lambda k=kind: polylines(k), after,
+                                     rank=2 if suggestive else 1))
         graph.run(threads)
 
-        out = {}
         self._previous.update((k, np.zeros(0, np.int64)) for k in selected)
-        for kind in kinds:
-            out[kind], self._previous[kind] = chains[kind]
+        self._previous.update(seeds)
         self._previous_eye = eye
-        return out
+        return output[0]
 
     def _node_values(
         self, surface, eye, kinds, nodes, values, min_angle_deg, min_strength, visited
@@ -387,12 +406,14 @@ class LineExtractor:
 
         return run
 
-    def _select(self, surface: IsoSurface, eye: Eye, kinds, mode: str) -> dict[str, np.ndarray]:
+    def _select(
+        self, surface: IsoSurface, eye: Eye, kinds, mode: str, threads: int = 1
+    ) -> dict[str, np.ndarray]:
         """The tiles (bool per tile) each kind searches: those the face-cluster hierarchy cannot
         rule out (for suggestive contours, of those with candidate faces); in interactive mode
         only those around the previous frame's lines."""
-        contour_tiles, front_tiles = cluster_visibility(surface, *_view(eye))
-        front_tiles = front_tiles & (np.diff(surface.suggestive_tile_start) > 0)
+        contour_tiles, front_tiles = cluster_visibility(surface, *_view(eye), threads)
+        front_tiles = front_tiles & surface.candidate_tiles
         turn = _turn_deg(self._previous_eye, eye)
         out = {}
         for kind in kinds:
@@ -480,7 +501,9 @@ def _visited_tiles(contour_on, suggestive_on, tile_faces, tile_candidates, tile_
     ``union`` and, in the rows of ``sums``, the running totals over them of the split's weight
     (vertices evaluated and faces searched), of the contour faces and of the suggestive
     candidates; returns how many. One pass, not a dozen numpy passes over every tile (0.8 ms of
-    the chest CT view's serial start)."""
+    the chest CT view's serial start). Serial: on two threads, the second run's rows moved up
+    behind the first's and its totals shifted cost more than the thread saves (0.70 against
+    0.50 ms on the chest CT)."""
     n = weight = faces = candidates = 0
     for t in range(len(visited)):
         on = contour_on[t] | suggestive_on[t]
@@ -536,34 +559,42 @@ def _guided_shares(weight: int, threads: int) -> list[float]:
     return [f / threads for f in rounds for _ in range(threads)]
 
 
-def _polydata(parts: dict):
-    """``pyvista.PolyData`` of the polylines of every kind, contours first. Each kind's arrays
-    are written once into the output's (allocated at their final sizes): the view's last serial
-    step, 1.15 → 0.90 ms on the chest CT against concatenating shifted copies."""
+class _Output:
+    """A view's polylines, contours first: arrays the steps of :meth:`LineExtractor._lines`
+    write into in place, so that none copies another's result and the view's last serial step
+    only wraps them (:func:`_polydata`; it copied them, 1.7 ms on the chest CT). Allocated
+    once the node and segment counts of every kind are known, with room for their bounds (a
+    polyline has one more node than segments); ``end`` = (points, lines, connectivity entries)
+    written so far, ``lines`` the lines of each kind."""
+
+    def __init__(self, nodes: int, segments: int) -> None:
+        self.points = np.empty((nodes, 3), np.float32)
+        self.strength = np.empty(nodes, np.float32)
+        self.offsets = np.empty(segments + 1, np.int64)
+        self.offsets[0] = 0
+        self.conn = np.empty(2 * segments, np.int64)
+        self.end = (0, 0, 0)
+        self.lines: dict[str, int] = {}
+
+
+def _polydata(output: _Output | None):
+    """``pyvista.PolyData`` of the polylines of ``output`` (none: empty), on the starts of its
+    arrays."""
     import pyvista as pv
 
-    names = [name for name in KINDS if name in parts]
-    n_points = sum(len(parts[name][0]) for name in names)
-    n_lines = sum(len(parts[name][2][0]) - 1 for name in names)
-    points = np.empty((n_points, 3), np.float32)
-    strength = np.empty(n_points, np.float32)
-    offsets = np.zeros(n_lines + 1, np.int64)
-    conn = np.empty(sum(len(parts[name][2][1]) for name in names), np.int64)
-    kind = np.empty(n_lines, np.uint8)
-    p0 = c0 = l0 = 0
-    for name in names:
-        p, st, (off, cn) = parts[name]
-        points[p0 : p0 + len(p)] = p
-        strength[p0 : p0 + len(p)] = st
-        np.add(off[1:], c0, out=offsets[l0 + 1 : l0 + len(off)])
-        np.add(cn, p0, out=conn[c0 : c0 + len(cn)])
-        kind[l0 : l0 + len(off) - 1] = KINDS.index(name)
-        p0, c0, l0 = p0 + len(p), c0 + len(cn), l0 + len(off) - 1
     poly = pv.PolyData()
+    if output is None:
+        output = _Output(0, 0)
+    n_points, n_lines, n_conn = output.end
+    kind = np.empty(n_lines, np.uint8)
+    l0 = 0
+    for name, count in output.lines.items():
+        kind[l0 : l0 + count] = KINDS.index(name)
+        l0 += count
     if n_points:
-        poly.points = points
-        poly.lines = pv.CellArray.from_arrays(offsets, conn)
-    poly.point_data["strength"] = strength
+        poly.points = output.points[:n_points]
+        poly.lines = pv.CellArray.from_arrays(output.offsets[: n_lines + 1], output.conn[:n_conn])
+    poly.point_data["strength"] = output.strength[:n_points]
     poly.cell_data["kind"] = kind
     return poly
 

@@ -18,7 +18,7 @@ from typing import TypeVar
 T = TypeVar("T")
 R = TypeVar("R")
 
-__all__ = ["resolve_threads", "packets", "map_ordered", "aside", "Graph"]
+__all__ = ["resolve_threads", "packets", "map_ordered", "run_all", "aside", "Graph"]
 
 _POOLS: dict[int, ThreadPoolExecutor] = {}
 #: packets per thread of the view-independent stage (the per-view stage uses one: its packets
@@ -52,6 +52,16 @@ def map_ordered(fn: Callable[[T], R], items: Sequence[T], threads: int) -> list[
     if threads <= 1 or len(items) <= 1:
         return [fn(x) for x in items]
     return list(_pool(threads).map(fn, items))
+
+
+def run_all(fns: Sequence[Callable[[], object]], threads: int) -> None:
+    """Run every ``fn``, one at a time on the calling thread and ``threads − 1`` of the pool's
+    (:func:`map_ordered` runs them all on the pool's, the caller waiting: for a step of well
+    under a millisecond its two hand-overs cost what a second thread saves)."""
+    graph = Graph()
+    for fn in fns:
+        graph.add(fn)
+    graph.run(threads)
 
 
 def aside(fn: Callable[[], R], threads: int) -> Callable[[], R]:

@@ -169,6 +169,12 @@ class IsoSurface:
         the surface (:meth:`.LineExtractor.clone`)."""
         return mesh.irregular_edges(self.face_edges, len(self.edges))
 
+    @functools.cached_property
+    def candidate_tiles(self) -> np.ndarray:
+        """Per tile: does it hold a candidate face of suggestive contours (made on first
+        use, for every view's selection)."""
+        return np.diff(self.suggestive_tile_start) > 0
+
     @classmethod
     def empty(cls, reason: str) -> IsoSurface:
         f3, i0 = np.zeros((0, 3), np.float32), np.zeros(0, np.int64)

@@ -17,12 +17,15 @@ from ..camera import Camera, ViewGeometry, volume_view
 from ..errors import FcvrError
 from ..volume import Volume
 from ..jit import inline, kernel
+from .parallel import run_all
 from .surface import IsoSurface
 
 __all__ = ["Eye", "eye_of", "cluster_visibility"]
 
 #: angular slack (radians) of the block cull, far above float32 rounding of the normals
 CULL_MARGIN = 1e-3
+#: fewest tiles of a run of the cull beside another (fewer cost less than handing them over)
+CULL_RUN = 1 << 14
 
 
 @dataclasses.dataclass(frozen=True)
@@ -98,10 +101,12 @@ def _cone_test(ax, ay, az, cos_a, cx, cy, cz, radius, ex, ey, ez, sp, cos_m, sin
 def _cull(b_axis, b_cos, b_center, b_radius, tile_block_start, t_axis, t_cos, t_center, t_radius,
           e, sp, margin, contour, front):
     """Every tile's test, then the tiles of the blocks that decide for all of theirs overwritten
-    with the block's answer (flattened (n, 3) arrays: row i at 3 i)."""
+    with the block's answer (flattened (n, 3) arrays: row i at 3 i; the tiles of a run of
+    blocks, which start at tile ``tile_block_start[0]``)."""
     cos_m, sin_m = math.cos(margin), math.sin(margin)
     ex, ey, ez = e[0], e[1], e[2]
     ta, tc = t_axis.reshape(-1), t_center.reshape(-1)
+    t0 = tile_block_start[0]
     for t in range(len(t_cos)):
         contour[t], front[t] = _cone_test(
             ta[3 * t], ta[3 * t + 1], ta[3 * t + 2], t_cos[t], tc[3 * t], tc[3 * t + 1],
@@ -114,20 +119,40 @@ def _cull(b_axis, b_cos, b_center, b_radius, tile_block_start, t_axis, t_cos, t_
             bc[3 * b + 2], b_radius[b], ex, ey, ez, sp, cos_m, sin_m,
         )
         if not c:
-            for t in range(tile_block_start[b], tile_block_start[b + 1]):
+            for t in range(tile_block_start[b] - t0, tile_block_start[b + 1] - t0):
                 contour[t], front[t] = False, f
 
 
-def cluster_visibility(surface: IsoSurface, e: np.ndarray, sp: float):
+def _block_runs(surface: IsoSurface, threads: int) -> list[tuple[int, int]]:
+    """The blocks cut into about equal runs of tiles, one a thread, none below
+    :data:`CULL_RUN` tiles: (first block, block after the last)."""
+    starts = surface.tile_block_start
+    count = max(1, min(threads, surface.tiles.count // CULL_RUN))
+    cuts = np.searchsorted(starts, [round(i * starts[-1] / count) for i in range(1, count)])
+    bounds = [0, *cuts.tolist(), surface.n_blocks]
+    return [(a, b) for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
+
+
+def cluster_visibility(surface: IsoSurface, e: np.ndarray, sp: float, threads: int = 1):
     """Per tile: can n·v change sign in it (contours), and can n·v be > 0 in it (suggestive),
     from the normal cones and bounding spheres of the two levels of face clusters (blocks, then
     their tiles); (e, sp) is the eye as in :func:`.crossings.toward_eye`. Exact: a cluster is
-    skipped only when no face in it can hold the line."""
+    skipped only when no face in it can hold the line. On runs of blocks, one a thread (the
+    first serial step of every view: 0.75 ms on the chest CT's 90,826 tiles on one)."""
     count = surface.tiles.count
     contour, front = np.empty(count, np.bool_), np.empty(count, np.bool_)
-    _cull(
-        surface.cone_axis, surface.cone_cos, surface.sphere_center, surface.sphere_radius,
-        surface.tile_block_start, surface.tile_cone_axis, surface.tile_cone_cos,
-        surface.tile_sphere_center, surface.tile_sphere_radius, e, sp, CULL_MARGIN, contour, front,
-    )
+
+    def cull(blocks: tuple[int, int]) -> None:
+        # slices, not bounds: a loop from 0 to a length vectorises (no index can be negative),
+        # one between bounds read from an array does not (1.86 against 0.75 ms)
+        a, b = blocks
+        t = slice(surface.tile_block_start[a], surface.tile_block_start[b])
+        _cull(
+            surface.cone_axis[a:b], surface.cone_cos[a:b], surface.sphere_center[a:b],
+            surface.sphere_radius[a:b], surface.tile_block_start[a : b + 1],
+            surface.tile_cone_axis[t], surface.tile_cone_cos[t], surface.tile_sphere_center[t],
+            surface.tile_sphere_radius[t], e, sp, CULL_MARGIN, contour[t], front[t],
+        )
+
+    run_all([lambda r=r: cull(r) for r in _block_runs(surface, threads)], threads)
     return contour, front
