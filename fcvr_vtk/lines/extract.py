@@ -327,9 +327,11 @@ class LineExtractor:
                 start, end, face = (b[:count] for b in kept)
             m, n = len(start), len(points)
             p0, l0, c0 = out.end
-            # contours straight into the output; suggestive ones (after them) filtered into it
-            lines = out.offsets[l0:], out.conn[c0:]
-            if ok is not None:
+            # contours straight into the output; suggestive ones into scratch, then filtered
+            # into the output after the contours
+            if ok is None:
+                lines = out.offsets[l0:], out.conn[c0:]
+            else:
                 lines = (scratch.buffer("chain offsets", m + 1, np.int64),
                          scratch.buffer("chain connectivity", 2 * m, np.int64))
             offsets, conn = chain.polylines(
