@@ -48,6 +48,11 @@ SHARED = (
 )
 VIEWS = 8
 STEP_DEG = 3.0
+#: sweeps of the camera path a per-view time of the stage table is the median of, the sweeps of
+#: its kind sets taking turns: these machines' memory slows down for a second or so every few
+#: seconds (docs/lines.md, session 10), and one sweep (under half a second on the chest CT)
+#: can lie within such a spell
+SWEEPS = 5
 #: the thread-scaling table's column of the machine's own scaling (memory_probe)
 MACHINE_READS = "machine's reads speed-up before/after"
 PATH_STEPS_DEG = (2.0, 5.0, 10.0)
@@ -92,22 +97,40 @@ def _path(step: float, count: int = VIEWS) -> list[Camera]:
     return [Camera(azimuth=30 + i * step, elevation=20) for i in range(count)]
 
 
-def _view_ms(
-    ex: LineExtractor, kinds, mode: str = "full", threads: int | None = None
-) -> tuple[float, float]:
-    """Median per-view milliseconds along the camera path (interactive: seeded frame by frame)
-    and the median share of the surface's faces a view visited. The path's first view is drawn
-    once untimed, as the window has drawn the first lines before the camera moves: a new
-    extractor's work arrays grow during its first views (about 2× the per-view time on the MR
-    head, median of 8 views)."""
+def _sweep(ex: LineExtractor, kinds, mode: str) -> tuple[list[float], list[float]]:
+    """Seconds and shares of the surface's faces visited of each view along the camera path
+    (interactive: seeded frame by frame). The path's first view is drawn once untimed, as the
+    window has drawn the first lines before the camera moves: a new extractor's work arrays
+    grow during its first views (about 2× the per-view time on the MR head, median of 8
+    views)."""
     follow = ex.clone()
-    follow.extract(_path(STEP_DEG)[0], kinds, mode, threads=threads)
+    follow.extract(_path(STEP_DEG)[0], kinds, mode)
     times, visited = [], []
     for camera in _path(STEP_DEG):
-        follow.extract(camera, kinds, mode, threads=threads)
+        follow.extract(camera, kinds, mode)
         times.append(follow.timings["view_dependent_s"])
         visited.append(follow.timings["faces_visited"])
-    return 1000 * statistics.median(times), statistics.median(visited)
+    return times, visited
+
+
+def _views(ex: LineExtractor, settings) -> list[dict]:
+    """For each (kinds, mode) of ``settings``: the median per-view milliseconds over
+    :data:`SWEEPS` sweeps of the camera path (the settings' sweeps taking turns), the lowest and
+    highest of the sweeps' medians, and the median share of the faces a view visited."""
+    times: list[list[float]] = [[] for _ in settings]
+    medians: list[list[float]] = [[] for _ in settings]
+    visited: list[list[float]] = [[] for _ in settings]
+    for _ in range(SWEEPS):
+        for i, (kinds, mode) in enumerate(settings):
+            t, v = _sweep(ex, kinds, mode)
+            times[i] += t
+            medians[i].append(1000 * statistics.median(t))
+            visited[i] += v
+    return [
+        {"ms": 1000 * statistics.median(t), "range": (min(m), max(m)),
+         "visited": statistics.median(v)}
+        for t, m, v in zip(times, medians, visited)
+    ]
 
 
 def _first_in_new_processes(path: Path, iso: float) -> dict:
@@ -137,7 +160,10 @@ def _stages(data) -> tuple[Table, Table | None]:
         surface = ex.surface
         kinds = np.asarray(lines[0].cell_data["kind"])
         memory_before = random_read_ns()
-        both, visited = _view_ms(ex, KINDS)
+        both, contours, suggestive, interactive = _views(
+            ex, [(KINDS, "full"), (("contours",), "full"), (("suggestive",), "full"),
+                 (KINDS, "interactive")]
+        )
         memory_after = random_read_ns()
         first = _first_in_new_processes(path, iso) if path is not None else stage
         row = {
@@ -155,12 +181,13 @@ def _stages(data) -> tuple[Table, Table | None]:
             "first lines range s": "{:.2f}–{:.2f}".format(*first["first_lines_range"])
             if path is not None
             else "—",
-            "contours ms": _view_ms(ex, ("contours",))[0],
-            "suggestive ms": _view_ms(ex, ("suggestive",))[0],
-            "both ms": both,
+            "contours ms": contours["ms"],
+            "suggestive ms": suggestive["ms"],
+            "both ms": both["ms"],
+            "both sweeps ms": "{:.1f}–{:.1f}".format(*both["range"]),
             "memory ns/read": f"{memory_before:.0f}/{memory_after:.0f}",
-            "faces visited %": 100 * visited,
-            "both interactive ms": _view_ms(ex, KINDS, "interactive")[0],
+            "faces visited %": 100 * both["visited"],
+            "both interactive ms": interactive["ms"],
             "polylines c/s": f"{(kinds == CONTOUR).sum()}/{(kinds == SUGGESTIVE).sum()}",
         }
         if path is not None:
@@ -177,9 +204,12 @@ def _stages(data) -> tuple[Table, Table | None]:
         list(rows[0]),
         rows,
         note=(
-            f"Median over {VIEWS} views {STEP_DEG:g}° apart (elevation 20°), after the first "
-            "view drawn once untimed (as the window draws the first lines before the camera "
-            "moves); a view's time is its whole `extract` call, the output PolyData included. "
+            f"Median over {SWEEPS} sweeps of a path of {VIEWS} views {STEP_DEG:g}° apart "
+            "(elevation 20°), each after the path's first view drawn once untimed (as the window "
+            "draws the first lines before the camera moves), the sweeps of both kinds, "
+            "contours, suggestive contours and both in interactive mode taking turns; both "
+            "sweeps: the lowest and the highest of the both-kinds sweeps' medians. A view's time "
+            "is its whole `extract` call, the output PolyData included. "
             "Goals (issue 12): "
             f"both kinds full ≤ {GOAL_VIEW_MS:g} ms per view on the ~4 M-face CT surface and "
             f"≤ {GOAL_VIEW_SMALL_MS:g} ms on ~0.6 M faces; view-independent ≤ {GOAL_VI_S:g} s on "
@@ -195,7 +225,7 @@ def _stages(data) -> tuple[Table, Table | None]:
             "the noise level (fcvr_vtk.lines.noise). Faces visited: the faces of the "
             "tiles the face-cluster hierarchy (normal cones of blocks, then of their tiles) "
             "cannot rule out, per kind, as a share of all faces. Memory ns/read: a random read "
-            "of a table far beyond the caches, just before and just after the `both` views "
+            "of a table far beyond the caches, just before and just after the sweeps "
             "(fcvr_vtk.bench.memory_probe): the memory of these machines changes speed within "
             "seconds, and the views are bound by its latency. Peak MB: the peak resident "
             "memory of both stages and one view (VmHWM), beyond the loaded "
@@ -304,7 +334,7 @@ def _interactive(data) -> tuple[Table, Plot]:
     for name, volume, iso, *_ in data:
         ex = LineExtractor(volume, iso)
         voxel = float(np.mean(volume.spacing))
-        xs, ys = [0.0], [_view_ms(ex, KINDS)[0]]
+        xs, ys = [0.0], [_views(ex, [(KINDS, "full")])[0]["ms"]]
         for step in PATH_STEPS_DEG:
             follow = ex.clone()
             cameras = _path(step)
@@ -474,7 +504,8 @@ def run(quick: bool = False) -> SuiteResult:
         f"from the noise level): view-independent {full[0]['view-indep. s']:.2f} s "
         f"({full_scaling[0]['stage speed-up']:.2f}× from 1 to 2 threads), isovalue change to "
         f"first lines {full[0]['iso → first lines s']:.2f} s, per view (both kinds, full) "
-        f"{full[0]['both ms']:.0f} ms (memory {full[0]['memory ns/read']} ns per random read "
+        f"{full[0]['both ms']:.0f} ms (its {SWEEPS} sweeps' medians {full[0]['both sweeps ms']} "
+        f"ms; memory {full[0]['memory ns/read']} ns per random read "
         f"before/after; {full_scaling[0]['view speed-up']:.2f}× from 1 to 2 threads, the "
         "machine's random reads "
         f"{full_scaling[0][MACHINE_READS]}× before/after), "
