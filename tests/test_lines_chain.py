@@ -130,3 +130,16 @@ def test_drop_short_keeps_the_long_polylines_renumbered_and_appends_after_an_out
         assert new_conn.tolist() == [first[0] + local[int(p)] for line in kept for p in line]
         sizes = np.cumsum([0] + [len(line) for line in kept])
         assert new_offsets.tolist() == (first[1] + sizes).tolist()
+
+
+def test_arrays_too_short_for_the_output_are_a_clear_error():
+    """The kernels write without bounds checks: given arrays too short are refused first."""
+    start, end = np.array([0, 1], np.int32), np.array([1, 2], np.int32)
+    with pytest.raises(ValueError, match=r"polylines: out\[1\] has room for 3 rows, 4 needed"):
+        chain.polylines(start, end, 3, out=(np.empty(3, np.int64), np.empty(3, np.int64)))
+    offsets, conn = chain.polylines(start, end, 3)  # one polyline of 3 nodes
+    points, strength = np.zeros((3, 3), np.float32), np.zeros(3, np.float32)
+    room = (np.empty(1, np.int64), np.empty(3, np.int64), np.empty((3, 3), np.float32),
+            np.empty(3, np.float32))
+    with pytest.raises(ValueError, match=r"drop_short: out\[0\] has room for 1 rows, 2 needed"):
+        chain.drop_short(offsets, conn, points, strength, 0.0, room)

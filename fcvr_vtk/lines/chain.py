@@ -100,6 +100,7 @@ def polylines(
     m = len(start)
     if out is None:
         out = np.empty(m + 1, np.int64), np.empty(2 * m, np.int64)
+    _check_room(out, (m + 1, 2 * m), "polylines")
     offsets, conn = out
     if m == 0:
         offsets[0] = 0
@@ -109,6 +110,15 @@ def polylines(
         links = np.empty(4 * m + 1, np.int64)
     c, n = _chain(start, end, n_nodes, work, marks, links, offsets, conn)
     return offsets[: c + 1], conn[:n]
+
+
+def _check_room(out, room, name: str) -> None:
+    """A clear error where an ``out`` array is shorter than the kernel may write (it writes
+    without bounds checks)."""
+    short = [i for i, (a, n) in enumerate(zip(out, room)) if len(a) < n]
+    if short:
+        i = short[0]
+        raise ValueError(f"{name}: out[{i}] has room for {len(out[i])} rows, {room[i]} needed")
 
 
 @kernel
@@ -168,6 +178,7 @@ def drop_short(
     if out is None:
         out = (np.empty(len(offsets), np.int64), np.empty(len(conn), np.int64),
                np.empty_like(points), np.empty_like(strength))
+    _check_room(out, (len(offsets), len(conn), len(points), len(strength)), "drop_short")
     new_offsets, new_conn, out_points, out_strength = out
     lines, n, used = _drop_short(offsets, conn, points, strength, float(min_length), *out,
                                  *first)

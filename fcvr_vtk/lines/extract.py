@@ -565,8 +565,9 @@ class _Output:
     """A view's polylines, contours first: arrays the steps of :meth:`LineExtractor._lines`
     write into in place, so that none copies another's result and the view's last serial step
     only wraps them (:func:`_polydata`; it copied them, 1.7 ms on the chest CT). Allocated
-    once the node and segment counts of every kind are known, with room for their bounds (a
-    polyline has one more node than segments); ``end`` = (points, lines, connectivity entries)
+    when the first kind is numbered, with room for bounds: that kind's nodes and at most 2 m
+    nodes of a later kind's m segments; at most a polyline per segment, and a polyline's
+    connectivity at most twice its segments. ``end`` = (points, lines, connectivity entries)
     written so far, ``lines`` the lines of each kind."""
 
     def __init__(self, nodes: int, segments: int) -> None:
