@@ -32,7 +32,7 @@ def test_interactive_mode_searches_near_the_previous_lines_farther_after_a_large
 ):
     from fcvr_vtk.lines import extract as extract_module
 
-    every = lambda surface, e, sp, threads=1: (np.ones(surface.tiles.count, bool),) * 2  # noqa: E731
+    every = lambda surface, *_: (np.ones(surface.tiles.count, bool),) * 2  # noqa: E731
     monkeypatch.setattr(extract_module, "cluster_visibility", every)  # the rings alone
     follow = extractor.clone()
     follow.extract(Camera(azimuth=30, elevation=20))

@@ -121,7 +121,7 @@ def test_block_culling_never_changes_the_output(monkeypatch):
         close,
     ]
     culled = [ex.extract(c) for c in cameras]
-    every = lambda surface, e, sp, threads=1: (np.ones(surface.tiles.count, bool),) * 2  # noqa: E731
+    every = lambda surface, *_: (np.ones(surface.tiles.count, bool),) * 2  # noqa: E731
     monkeypatch.setattr(extract_module, "cluster_visibility", every)
     for camera, lines in zip(cameras, culled):
         assert_same(lines, ex.extract(camera))
