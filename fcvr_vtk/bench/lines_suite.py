@@ -269,9 +269,11 @@ def _compile_table() -> Table:
     )
 
 
-def _interleaved(run, rounds: int = 3) -> dict[int, tuple[float, float]]:
+def _interleaved(run, rounds: int = 3) -> tuple[dict[int, tuple[float, float]], str]:
     """Median wall and CPU seconds of ``run(threads)`` for 1 and 2 threads, alternated
-    ``rounds`` times so that both see the same load from the machine's other users."""
+    ``rounds`` times so that both see the same load from the machine's other users; and the
+    lowest and highest speed-up of a round (its 1-thread wall over its 2-thread wall), which
+    shows how far the machine moved the median."""
     wall: dict[int, list[float]] = {1: [], 2: []}
     cpu: dict[int, list[float]] = {1: [], 2: []}
     for _ in range(rounds):
@@ -280,13 +282,15 @@ def _interleaved(run, rounds: int = 3) -> dict[int, tuple[float, float]]:
             run(t)
             wall[t].append(time.perf_counter() - t0)
             cpu[t].append(time.process_time() - c0)
-    return {t: (statistics.median(wall[t]), statistics.median(cpu[t])) for t in wall}
+    speed_ups = [a / b for a, b in zip(wall[1], wall[2])]
+    medians = {t: (statistics.median(wall[t]), statistics.median(cpu[t])) for t in wall}
+    return medians, f"{min(speed_ups):.2f}–{max(speed_ups):.2f}"
 
 
 def _scaling(data) -> Table:
     rows = []
     for name, volume, iso, *_ in data:
-        stage = _interleaved(
+        stage, stage_rounds = _interleaved(
             lambda t, v=volume, i=iso: LineExtractor(v, i, threads=t).surface, rounds=3
         )
         ex = LineExtractor(volume, iso)
@@ -297,7 +301,7 @@ def _scaling(data) -> Table:
                 e.extract(camera, threads=t)
 
         machine = [two_thread_read_speedup()]
-        view = _interleaved(views, rounds=5)
+        view, view_rounds = _interleaved(views, rounds=5)
         machine.append(two_thread_read_speedup())
         n = len(cameras)
         rows.append(
@@ -306,11 +310,13 @@ def _scaling(data) -> Table:
                 "stage 1 thread s": stage[1][0],
                 "stage 2 threads s": stage[2][0],
                 "stage speed-up": stage[1][0] / stage[2][0],
+                "stage rounds' speed-ups": stage_rounds,
                 "stage CPU 1/2 threads s": "/".join(f"{stage[t][1]:.2f}" for t in (1, 2)),
                 "view 1 thread ms": 1000 * view[1][0] / n,
                 "view 2 threads ms": 1000 * view[2][0] / n,
                 "view CPU 1/2 threads ms": "/".join(f"{1000 * view[t][1] / n:.1f}" for t in (1, 2)),
                 "view speed-up": view[1][0] / view[2][0],
+                "view rounds' speed-ups": view_rounds,
                 MACHINE_READS: "/".join(f"{m:.2f}" for m in machine),
             }
         )
@@ -320,7 +326,9 @@ def _scaling(data) -> Table:
         rows,
         note=(
             f"Goal ≥ {GOAL_SCALING}× (the thesis gained 40–67 %, Table 3.1). Medians of runs "
-            "alternating 1 and 2 threads (the machine is shared; CPU: process time). Per view: "
+            "alternating 1 and 2 threads (the machine is shared; CPU: process time); rounds' "
+            "speed-ups: the lowest and highest of a round's 1-thread over its 2-thread time. "
+            "Per view: "
             f"the {VIEWS} views of the path, per view. Outputs are identical. Machine's reads: "
             "the same random reads as the memory probe on 1 and on 2 threads, just before and "
             "just after the views (memory_probe.two_thread_read_speedup): what latency-bound "
