@@ -295,6 +295,8 @@ def _scaling(data) -> Table:
         )
         ex = LineExtractor(volume, iso)
         cameras = _path(STEP_DEG)
+        for t in (1, 2):  # the surface built and the work arrays made, untimed, before the rounds
+            ex.extract(cameras[0], threads=t)
 
         def views(t: int, e: LineExtractor = ex, path: list = cameras) -> None:
             for camera in path:
