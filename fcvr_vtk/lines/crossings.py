@@ -249,28 +249,38 @@ def tile_segments(tiles, visited, contour_on, suggestive_on, own_start, foreign_
 
 
 @kernel
-def number(start, end, node_of, node_edge, first, last):
+def number(start, end, node_of, seen, node_edge, first, last):
     """Nodes of the segments: each crossed edge numbered in order of first use. Writes the edge
     of each node into ``node_edge`` (room for 2 · len(start)) and each segment's start and end
-    node into ``first`` and ``last``; returns the number of nodes. ``node_of`` (one int32 per
-    mesh edge, all −1) is scratch, left all −1 again. Edges are read as uint32 (no
-    negative-index wraparound, :mod:`fcvr_vtk.jit`)."""
+    node into ``first`` and ``last``; returns the number of nodes. Scratch: ``node_of`` (one
+    int32 per mesh edge; any contents) holds the node of each edge seen, and ``seen`` (one bit
+    per mesh edge in uint64 words, all 0, left all 0) says which edges this call has seen. The
+    bits, 0.7 MB on the chest CT's 5.9 M edges, stay in the caches; an edge's first use only
+    writes its entry of the 23.5 MB ``node_of``, which before had to be read first (all −1, and
+    set back to −1 at the end): 9.3 → 7.6 ms a view for both kinds, the same numbers. Edges are
+    read as uint32 (no negative-index wraparound, :mod:`fcvr_vtk.jit`)."""
     count = 0
     start_u, end_u = start.view(np.uint32), end.view(np.uint32)
     node_edge_u = node_edge.view(np.uint32)
+    one = np.uint64(1)
     for i in range(len(start)):
         for side in range(2):
             e = start_u[i] if side == 0 else end_u[i]
-            if node_of[e] < 0:
-                node_of[e] = count
+            w, bit = e >> 6, one << np.uint64(e & 63)
+            word = seen[w]
+            if word & bit:
+                node = node_of[e]
+            else:
+                seen[w] = word | bit
+                node_of[e] = node = count
                 node_edge[count] = e
                 count += 1
             if side == 0:
-                first[i] = node_of[e]
+                first[i] = node
             else:
-                last[i] = node_of[e]
+                last[i] = node
     for k in range(count):
-        node_of[node_edge_u[k]] = -1
+        seen[node_edge_u[k] >> 6] = 0
     return count
 
 

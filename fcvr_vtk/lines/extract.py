@@ -289,7 +289,7 @@ class LineExtractor:
             m = len(start)
             node_edge = scratch.buffer(f"node edge {kind}", 2 * m, np.int32)
             first, last = (scratch.buffer(f"{s} {kind}", m, np.int32) for s in ("first", "last"))
-            count = crossings.number(start, end, scratch.node_of(kind), node_edge, first, last)
+            count = crossings.number(start, end, *scratch.numbering(kind), node_edge, first, last)
             node_edge = node_edge[:count]
             if kind == "suggestive":  # which triangles' gradients the segments hold
                 ends = [scratch.buffer(f"node {side}", count, np.int32) for side in ("from", "to")]
@@ -435,9 +435,8 @@ _NO_GRADIENT = np.zeros((0, 4), np.float32)
 class _Scratch:
     """Per-view work arrays of one extractor, allocated once: flag bytes
     (:data:`.crossings.FACING` …), n·v (float64) and κ_r (float32) per vertex, the candidate
-    faces of suggestive contours as one byte per face, and per kind one int32 per mesh edge for
-    :func:`.crossings.number` (left all −1 after each use), so that both kinds are numbered
-    side by side; and the work arrays of a view's steps (:meth:`buffer`), kept from view to view.
+    faces of suggestive contours as one byte per face, and per kind the numbering's scratch
+    (:meth:`numbering`), so that both kinds are numbered side by side; and the work arrays of a view's steps (:meth:`buffer`), kept from view to view.
     On the chest CT fresh arrays each view cost ~6500 page faults, ~20 ms of system time (load
     ~2, this machine)."""
 
@@ -453,7 +452,7 @@ class _Scratch:
         self.tile_candidates = np.diff(surface.suggestive_tile_start)
         self.tile_vertices = np.diff(surface.tile_own_start) + np.diff(surface.tile_foreign_start)
         self.n_edges = len(surface.edges)
-        self._node_of: dict[str, np.ndarray] = {}
+        self._numbering: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         self._buffers: dict[str, np.ndarray] = {}
 
     def buffer(self, name: str, n: int, dtype, width: int = 0) -> np.ndarray:
@@ -468,10 +467,14 @@ class _Scratch:
             buffer = self._buffers[name] = np.empty((grown, *shape[1:]), dtype)
         return buffer[:n]
 
-    def node_of(self, kind: str) -> np.ndarray:
-        if kind not in self._node_of:
-            self._node_of[kind] = np.full(self.n_edges, -1, np.int32)
-        return self._node_of[kind]
+    def numbering(self, kind: str) -> tuple[np.ndarray, np.ndarray]:
+        """The scratch of :func:`.crossings.number` for ``kind``: a node per mesh edge, and a
+        bit per mesh edge, all 0."""
+        if kind not in self._numbering:
+            self._numbering[kind] = (
+                np.empty(self.n_edges, np.int32), np.zeros((self.n_edges + 63) >> 6, np.uint64)
+            )
+        return self._numbering[kind]
 
 
 def _view(eye: Eye) -> tuple[np.ndarray, float]:
