@@ -585,10 +585,13 @@ class _Output:
 
 def _polydata(output: _Output | None):
     """``pyvista.PolyData`` of the polylines of ``output`` (none: empty), on the starts of its
-    arrays."""
+    arrays. Built on VTK's own classes, then wrapped: pyvista's setters cost 0.72 against 0.52 ms
+    on the chest CT, on a view's serial end."""
     import pyvista as pv
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
 
-    poly = pv.PolyData()
     if output is None:
         output = _Output(0, 0)
     n_points, n_lines, n_conn = output.end
@@ -597,12 +600,19 @@ def _polydata(output: _Output | None):
     for name, count in output.lines.items():
         kind[l0 : l0 + count] = KINDS.index(name)
         l0 += count
-    if n_points:
-        poly.points = output.points[:n_points]
-        poly.lines = pv.CellArray.from_arrays(output.offsets[: n_lines + 1], output.conn[:n_conn])
-    poly.point_data["strength"] = output.strength[:n_points]
-    poly.cell_data["kind"] = kind
-    return poly
+    poly = vtkPolyData()
+    points = vtkPoints()
+    points.SetData(numpy_to_vtk(output.points[:n_points]))
+    poly.SetPoints(points)
+    cells = vtkCellArray()
+    cells.SetData(numpy_to_vtk(output.offsets[: n_lines + 1]), numpy_to_vtk(output.conn[:n_conn]))
+    poly.SetLines(cells)
+    for data, name, values in ((poly.GetPointData(), "strength", output.strength[:n_points]),
+                               (poly.GetCellData(), "kind", kind)):
+        array = numpy_to_vtk(values)
+        array.SetName(name)
+        data.AddArray(array)
+    return pv.PolyData(poly)
 
 
 def extract_lines(
