@@ -287,8 +287,8 @@ def test_the_big_surface_arrays_are_on_memory_advised_for_huge_pages():
         if array.nbytes < 1 << 22:
             continue
         start = array.__array_interface__["data"][0]
-        # numpy advises from the first page boundary after the start (one page on when the
-        # start is page-aligned, which a heap allocation is once in 256) to the end
+        # numpy advises from the first page boundary after the start (a whole page on when
+        # the start is page-aligned, as a heap allocation can be) to the end
         lo, hi = (start // 4096 + 1) * 4096, (start + array.nbytes) // 4096 * 4096
         covered = sum(max(0, min(b, hi) - max(a, lo)) for a, b in advised)
         assert covered == hi - lo, name

@@ -436,7 +436,8 @@ class _Scratch:
     """Per-view work arrays of one extractor, allocated once: flag bytes
     (:data:`.crossings.FACING` …), n·v (float64) and κ_r (float32) per vertex, the candidate
     faces of suggestive contours as one byte per face, and per kind the numbering's scratch
-    (:meth:`numbering`), so that both kinds are numbered side by side; and the work arrays of a view's steps (:meth:`buffer`), kept from view to view.
+    (:meth:`numbering`), so that both kinds are numbered side by side; and the work arrays of a
+    view's steps (:meth:`buffer`), kept from view to view.
     On the chest CT fresh arrays each view cost ~6500 page faults, ~20 ms of system time (load
     ~2, this machine)."""
 
@@ -468,8 +469,9 @@ class _Scratch:
         return buffer[:n]
 
     def numbering(self, kind: str) -> tuple[np.ndarray, np.ndarray]:
-        """The scratch of :func:`.crossings.number` for ``kind``: a node per mesh edge, and a
-        bit per mesh edge, all 0."""
+        """The scratch of :func:`.crossings.number` for ``kind``: a node per mesh edge (never
+        initialised: read only where written in the same call), and a bit per mesh edge, all 0
+        (the call leaves them 0)."""
         if kind not in self._numbering:
             self._numbering[kind] = (
                 np.empty(self.n_edges, np.int32), np.zeros((self.n_edges + 63) >> 6, np.uint64)
